@@ -10,8 +10,8 @@ nor password-less sudo). With SPHFLUME_REQUIRE_SLURM=1 (set by .ci/run) it fails
 
 Targets: cases.csv, the tables (scene, simulate, analyse of both cases) and two figures (one
 from a case's forces, one from its particle snapshots): every rule kind of the workflow, in
-10 SLURM jobs (4.7 min wall on 2 cores that other jobs kept at load 8). SPHFLUME_SLURM_TARGETS=all
-runs every target (29 jobs).
+10 SLURM jobs: 140 s on a 2-core machine (start, run, stop), 4.7-7.7 min when other work kept
+it at load 8-12. SPHFLUME_SLURM_TARGETS=all runs every target (29 jobs, 312 s).
 """
 from __future__ import annotations
 

@@ -5,9 +5,10 @@ profile, as `make results` runs it.
 One module-scoped run feeds every test here: the final targets exist and are well-formed,
 forces.nc carries CF metadata, a second run does nothing, and changing one case's H reruns
 exactly that case's scene/simulate/analyse plus the aggregates that show it (the dry-run job
-list first, then a real rerun that must execute the same jobs). Cost, measured with a warm
-Numba cache (.numba_cache; the solver tests before this one fill it): 175 CPU-seconds in all
-(29 jobs, then 13); 7.7 min wall on 2 cores that other jobs kept at load 8.
+list first, then a real rerun that must execute the same jobs). Measured on a 2-core machine
+with a warm Numba cache (.numba_cache; the solver tests before this one fill it): first run
+114 s (29 jobs, of which the 20 figure jobs take about half), rerun 57 s (13 jobs), 175 s in
+all and 175 CPU-seconds; 7.7 min when other work kept the machine at load 8.
 """
 from __future__ import annotations
 
