@@ -1,9 +1,10 @@
 """Particle interaction loops: continuity, momentum (pressure, Morris laminar viscosity, SPS,
 optional Monaghan artificial viscosity, XSPH), repulsive walls, SPS stress, Shepard filter.
 
-All loops are gather loops over the fluid particles (each particle sums over its own
-neighbours), parallel over particles with ``prange``: no write conflicts, results independent
-of the thread count. Fluid arrays are cell-sorted (see neighbours.py): neighbours of particle a
+The fluid-fluid loop visits each pair once and adds its terms to both particles, parallel
+over strips of cells (fluid_fluid_rates); the other loops are gather loops over the fluid
+particles, parallel over particles with ``prange``. No write conflicts; results independent of
+the thread count. Fluid arrays are cell-sorted (see neighbours.py): neighbours of particle a
 are the particles of the 3 x 3 cells around a's cell.
 
 Formulas (DESIGN.md section 3; paper section 2; SPHysics 2D v2.2 where the paper is silent):
@@ -58,6 +59,12 @@ def particle_terms(n, rho, mass, p, tau_xx, tau_xz, tau_zz, p_over_rho2, volume,
         tzz_over_rho2[a] = tau_zz[a] * inv_rho2
 
 
+#: width in cells of the strips of the pair loop (>= 2, so that the strips of one colour share
+#: no particle; fixed, so that the summation order, hence the result, does not depend on the
+#: number of threads)
+STRIP_CELLS = 2
+
+
 @njit(cache=True, parallel=True, fastmath=True)
 def fluid_fluid_rates(
     n, x, z, u, w, rho, c, mass, p_over_rho2, volume, txx_r2, txz_r2, tzz_r2,
@@ -76,6 +83,12 @@ def fluid_fluid_rates(
     time step of Monaghan & Kos (1999), visc_max[a] = max_b |h v_ab.r_ab / (r^2 + eta^2)|.
     The per-particle factors come from particle_terms. Kernel gradient (Johnson et al. 1996):
     grad_a W = F r_ab with F = 3/(2 pi h^3) (1/(2h) - 1/r).
+
+    Each unordered pair is evaluated once and its terms added to both particles (half the
+    kernel evaluations of a gather loop): a particle of cell (cx, cz) meets the later particles
+    of its own cell, cell cx+1 of its row and cells cx-1..cx+1 of the next row. Threads own
+    vertical strips of STRIP_CELLS cells; strips of even index run in parallel, then the odd
+    ones, so that no two threads ever add to the same particle.
     """
     support2 = 4.0 * h * h
     eta2 = 0.01 * h * h
@@ -86,115 +99,173 @@ def fluid_fluid_rates(
     hydrostatic_gradient = rest_density * gravity / (ref_sound_speed * ref_sound_speed)
     w_coef = 3.0 / (2.0 * math.pi * h * h)
     for a in prange(n):
-        xa = x[a]
-        za = z[a]
-        ua = u[a]
-        wa = w[a]
-        rhoa = rho[a]
-        pa_term = p_over_rho2[a]
-        txx_a = txx_r2[a]
-        txz_a = txz_r2[a]
-        tzz_a = tzz_r2[a]
-        ca = c[a]
-        ca_cell = cell[a]
-        cx = ca_cell % nx
-        cz = ca_cell // nx
-        s_drho = 0.0
-        s_ax = 0.0
-        s_az = 0.0
-        g_uxx = 0.0
-        g_uxz = 0.0
-        g_wzx = 0.0
-        g_wzz = 0.0
-        s_xu = 0.0
-        s_xw = 0.0
-        vmax = 0.0
-        s_px = 0.0
-        s_pz = 0.0
-        m_xx = 0.0
-        m_xz = 0.0
-        m_zz = 0.0
-        for jz in range(max(cz - 1, 0), min(cz + 2, nz)):
-            start, end = row_span(cell_start, jz * nx, cx, nx)
-            for b in range(start, end):
-                rx = xa - x[b]
-                rz = za - z[b]
-                r2 = rx * rx + rz * rz
-                if r2 >= support2 or b == a:
-                    continue
-                inv_r = 1.0 / math.sqrt(r2)
-                f = grad_coef * (half_inv_h - inv_r)
-                gx = f * rx
-                gz = f * rz
-                vx = ua - u[b]
-                vz = wa - w[b]
-                mb = mass[b]
-                rhob = rho[b]
-                volb = volume[b]
-                vdotg = vx * gx + vz * gz
-                s_drho += mb * vdotg
-                # pressure gradient (symmetric form) and the correction matrix M_a
-                pab = pa_term + p_over_rho2[b]
-                s_px -= mb * pab * gx
-                s_pz -= mb * pab * gz
-                vf = volb * f
-                m_xx -= vf * rx * rx
-                m_xz -= vf * rx * rz
-                m_zz -= vf * rz * rz
-                # Morris laminar viscosity and the viscous time-step term
-                vr = vx * rx + vz * rz
-                denom = r2 + eta2
-                rho_sum = rhoa + rhob
-                inv_dr = 1.0 / (denom * rho_sum)
-                lam = mb * four_nu * (f * r2) * inv_dr
-                s_ax += lam * vx
-                s_az += lam * vz
-                mu = h * vr * rho_sum * inv_dr
-                vmax = max(vmax, abs(mu))
-                if artificial_alpha > 0.0 and vr < 0.0:
-                    # Monaghan (1992): -m_b Pi_ab grad W, Pi_ab = -alpha c_ab mu_ab / rho_ab
-                    pi_ab = -artificial_alpha * (ca + c[b]) * mu * denom * inv_dr
-                    s_ax -= mb * pi_ab * gx
-                    s_az -= mb * pi_ab * gz
-                if diffusion_delta > 0.0:
-                    # delta-SPH density diffusion, hydrostatic part removed
-                    # (r^2 + eta^2 in the denominator: bounded for close pairs)
-                    drho_dyn = rhob - rhoa - hydrostatic_gradient * rz
-                    s_drho -= diffusion_coef * volb * f * drho_dyn * r2 / denom
-                if want_gradients:
-                    # SPS stress divergence with the stresses of the previous stage
-                    sxx = txx_a + txx_r2[b]
-                    sxz = txz_a + txz_r2[b]
-                    szz = tzz_a + tzz_r2[b]
-                    s_ax += mb * (sxx * gx + sxz * gz)
-                    s_az += mb * (sxz * gx + szz * gz)
-                    g_uxx -= volb * vx * gx
-                    g_uxz -= volb * vx * gz
-                    g_wzx -= volb * vz * gx
-                    g_wzz -= volb * vz * gz
-                if xsph_epsilon > 0.0:
-                    q = math.sqrt(r2) / h
-                    wab = w_coef * (0.25 * q * q - q + 1.0)
-                    fac = 2.0 * mb * wab / rho_sum
-                    s_xu -= fac * vx
-                    s_xw -= fac * vz
-        drho_dt[a] = s_drho
-        ax[a] = s_ax
-        az[a] = s_az
-        pax[a] = s_px
-        paz[a] = s_pz
-        m_xx_out[a] = m_xx
-        m_xz_out[a] = m_xz
-        m_zz_out[a] = m_zz
-        visc_max[a] = vmax
-        if want_gradients:
-            dudx[a] = g_uxx
-            dudz[a] = g_uxz
-            dwdx[a] = g_wzx
-            dwdz[a] = g_wzz
-        if xsph_epsilon > 0.0:
-            xsph_u[a] = xsph_epsilon * s_xu
-            xsph_w[a] = xsph_epsilon * s_xw
+        drho_dt[a] = 0.0
+        ax[a] = 0.0
+        az[a] = 0.0
+        pax[a] = 0.0
+        paz[a] = 0.0
+        m_xx_out[a] = 0.0
+        m_xz_out[a] = 0.0
+        m_zz_out[a] = 0.0
+        visc_max[a] = 0.0
+        dudx[a] = 0.0
+        dudz[a] = 0.0
+        dwdx[a] = 0.0
+        dwdz[a] = 0.0
+        xsph_u[a] = 0.0
+        xsph_w[a] = 0.0
+    n_strips = (nx + STRIP_CELLS - 1) // STRIP_CELLS
+    for colour in range(2):
+        for s in prange((n_strips - colour + 1) // 2):
+            cx_lo = (2 * s + colour) * STRIP_CELLS
+            cx_hi = min(cx_lo + STRIP_CELLS, nx)
+            for cz in range(nz):
+                row = cz * nx
+                for cx in range(cx_lo, cx_hi):
+                    # own cell after a, and the next cell of the row: one contiguous range
+                    row_end = cell_start[row + min(cx + 1, nx - 1) + 1]
+                    if cz + 1 < nz:
+                        up_start, up_end = row_span(cell_start, row + nx, cx, nx)
+                    else:
+                        up_start, up_end = 0, 0
+                    for a in range(cell_start[row + cx], cell_start[row + cx + 1]):
+                        xa = x[a]
+                        za = z[a]
+                        ua = u[a]
+                        wa = w[a]
+                        rhoa = rho[a]
+                        ca = c[a]
+                        ma = mass[a]
+                        vola = volume[a]
+                        pa_term = p_over_rho2[a]
+                        txx_a = txx_r2[a]
+                        txz_a = txz_r2[a]
+                        tzz_a = tzz_r2[a]
+                        # a's own sums start from what earlier particles (as b) added
+                        s_drho = drho_dt[a]
+                        s_ax = ax[a]
+                        s_az = az[a]
+                        s_px = pax[a]
+                        s_pz = paz[a]
+                        s_mxx = m_xx_out[a]
+                        s_mxz = m_xz_out[a]
+                        s_mzz = m_zz_out[a]
+                        vmax = visc_max[a]
+                        g_uxx = dudx[a]
+                        g_uxz = dudz[a]
+                        g_wzx = dwdx[a]
+                        g_wzz = dwdz[a]
+                        s_xu = xsph_u[a]
+                        s_xw = xsph_w[a]
+                        # pairs (a, b): b after a in its row range, then b in the next row
+                        for part in range(2):
+                            b_start, b_end = (a + 1, row_end) if part == 0 else (up_start, up_end)
+                            for b in range(b_start, b_end):
+                                rx = xa - x[b]
+                                rz = za - z[b]
+                                r2 = rx * rx + rz * rz
+                                if r2 >= support2:
+                                    continue
+                                inv_r = 1.0 / math.sqrt(r2)
+                                f = grad_coef * (half_inv_h - inv_r)
+                                gx = f * rx
+                                gz = f * rz
+                                vx = ua - u[b]
+                                vz = wa - w[b]
+                                mb = mass[b]
+                                rho_sum = rhoa + rho[b]
+                                volb = volume[b]
+                                # continuity: v_ab . grad_a W is the same seen from b
+                                vdotg = vx * gx + vz * gz
+                                drho = vdotg
+                                # pressure gradient (symmetric form), correction matrices M_a, M_b
+                                pab = pa_term + p_over_rho2[b]
+                                s_px -= mb * pab * gx
+                                s_pz -= mb * pab * gz
+                                pax[b] += ma * pab * gx
+                                paz[b] += ma * pab * gz
+                                frr_xx = f * rx * rx
+                                frr_xz = f * rx * rz
+                                frr_zz = f * rz * rz
+                                s_mxx -= volb * frr_xx
+                                s_mxz -= volb * frr_xz
+                                s_mzz -= volb * frr_zz
+                                m_xx_out[b] -= vola * frr_xx
+                                m_xz_out[b] -= vola * frr_xz
+                                m_zz_out[b] -= vola * frr_zz
+                                # Morris laminar viscosity (v_ab antisymmetric)
+                                vr = vx * rx + vz * rz
+                                denom = r2 + eta2
+                                inv_dr = 1.0 / (denom * rho_sum)
+                                lam = four_nu * (f * r2) * inv_dr
+                                fx = lam * vx
+                                fz = lam * vz
+                                mu = h * vr * rho_sum * inv_dr
+                                amu = abs(mu)
+                                if amu > vmax:
+                                    vmax = amu
+                                if amu > visc_max[b]:
+                                    visc_max[b] = amu
+                                if artificial_alpha > 0.0 and vr < 0.0:
+                                    # Monaghan (1992): Pi_ab = -alpha c_ab mu_ab / rho_ab
+                                    pi_ab = -artificial_alpha * (ca + c[b]) * mu * denom * inv_dr
+                                    fx -= pi_ab * gx
+                                    fz -= pi_ab * gz
+                                if want_gradients:
+                                    # SPS stress divergence with the stresses of the previous stage
+                                    sxx = txx_a + txx_r2[b]
+                                    sxz = txz_a + txz_r2[b]
+                                    szz = tzz_a + tzz_r2[b]
+                                    fx += sxx * gx + sxz * gz
+                                    fz += sxz * gx + szz * gz
+                                    gvxx = vx * gx
+                                    gvxz = vx * gz
+                                    gvzx = vz * gx
+                                    gvzz = vz * gz
+                                    g_uxx -= volb * gvxx
+                                    g_uxz -= volb * gvxz
+                                    g_wzx -= volb * gvzx
+                                    g_wzz -= volb * gvzz
+                                    dudx[b] -= vola * gvxx
+                                    dudz[b] -= vola * gvxz
+                                    dwdx[b] -= vola * gvzx
+                                    dwdz[b] -= vola * gvzz
+                                s_ax += mb * fx
+                                s_az += mb * fz
+                                ax[b] -= ma * fx
+                                az[b] -= ma * fz
+                                if diffusion_delta > 0.0:
+                                    # delta-SPH, hydrostatic part removed (antisymmetric in a, b;
+                                    # r^2 + eta^2 in the denominator: bounded for close pairs)
+                                    drho_dyn = rho[b] - rhoa - hydrostatic_gradient * rz
+                                    diff = diffusion_coef * f * drho_dyn * r2 / denom
+                                    s_drho += mb * drho - volb * diff
+                                    drho_dt[b] += ma * drho + vola * diff
+                                else:
+                                    s_drho += mb * drho
+                                    drho_dt[b] += ma * drho
+                                if xsph_epsilon > 0.0:
+                                    q = math.sqrt(r2) / h
+                                    wab = 2.0 * w_coef * (0.25 * q * q - q + 1.0) / rho_sum
+                                    s_xu -= xsph_epsilon * mb * wab * vx
+                                    s_xw -= xsph_epsilon * mb * wab * vz
+                                    xsph_u[b] += xsph_epsilon * ma * wab * vx
+                                    xsph_w[b] += xsph_epsilon * ma * wab * vz
+                        drho_dt[a] = s_drho
+                        ax[a] = s_ax
+                        az[a] = s_az
+                        pax[a] = s_px
+                        paz[a] = s_pz
+                        m_xx_out[a] = s_mxx
+                        m_xz_out[a] = s_mxz
+                        m_zz_out[a] = s_mzz
+                        visc_max[a] = vmax
+                        dudx[a] = g_uxx
+                        dudz[a] = g_uxz
+                        dwdx[a] = g_wzx
+                        dwdz[a] = g_wzz
+                        xsph_u[a] = s_xu
+                        xsph_w[a] = s_xw
 
 
 @njit(cache=True, parallel=True, fastmath=True)

@@ -1,0 +1,83 @@
+"""The symmetric pair loop of the fluid-fluid rates against the gather form it replaced.
+
+Each unordered pair is evaluated once and its terms are added to both particles, with signs
+worked out by hand per term (equations.fluid_fluid_rates); a sign or a mass/volume swapped in
+one term would show here as a difference far above round-off. The state is a still-tank lattice
+after a few steps, with random velocities and SPS stresses so that every term is non-zero.
+"""
+import numba
+import numpy as np
+import pytest
+
+from sph_gather_reference import gather_fluid_fluid_rates
+from sphflume.sph import equations
+from sphflume.validation.tanks import still_tank
+
+OUTPUTS = ("drho_dt ax az pax paz m_xx m_xz m_zz dudx dudz dwdx dwdz xsph_u xsph_w "
+           "visc_max").split()
+
+
+@pytest.fixture(scope="module")
+def perturbed_tank():
+    solver = still_tank(width=0.6, depth=0.3, dx=0.02, artificial_alpha=0.05)
+    solver.run(solver.time + 5 * solver.dt)
+    rng = np.random.default_rng(7)
+    n = solver.n_active
+    solver.u[:n] += 0.05 * rng.standard_normal(n)
+    solver.w[:n] += 0.05 * rng.standard_normal(n)
+    for name in ("txx_r2", "txz_r2", "tzz_r2"):
+        getattr(solver, name)[:n] = 1e-3 * rng.standard_normal(n)
+    return solver
+
+
+def fluid_rates(kernel, solver, xsph_epsilon=0.5):
+    """Call a fluid-fluid kernel on the solver's state; returns its outputs by name."""
+    prm, g = solver.params, solver.grid
+    out = {name: np.zeros(solver.n) for name in OUTPUTS}
+    kernel(solver.n_active, solver.x, solver.z, solver.u, solver.w, solver.rho, solver.c,
+           solver.mass, solver.p_over_rho2, solver.volume, solver.txx_r2, solver.txz_r2,
+           solver.tzz_r2, solver.cell, solver.cell_start, g.nx, g.nz, prm.smoothing_length,
+           prm.laminar_viscosity, prm.artificial_alpha, xsph_epsilon, True,
+           prm.density_diffusion, prm.ref_sound_speed, prm.rest_density, prm.gravity,
+           *out.values())
+    return out
+
+
+def test_pair_loop_equals_gather_loop_to_round_off(perturbed_tank):
+    n = perturbed_tank.n_active
+    reference = fluid_rates(gather_fluid_fluid_rates, perturbed_tank)
+    pairs = fluid_rates(equations.fluid_fluid_rates, perturbed_tank)
+    for name in OUTPUTS:
+        ref = reference[name][:n]
+        scale = np.max(np.abs(ref))
+        assert scale > 0, f"{name} is zero everywhere: the test state does not exercise it"
+        err = np.max(np.abs(pairs[name][:n] - ref)) / scale
+        assert err < 1e-12, f"{name}: max difference {err:.2e} of its largest value"
+
+
+def test_pair_loop_is_independent_of_the_thread_count(perturbed_tank):
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = fluid_rates(equations.fluid_fluid_rates, perturbed_tank)
+        numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
+        two = fluid_rates(equations.fluid_fluid_rates, perturbed_tank)
+    finally:
+        numba.set_num_threads(threads)
+    for name in OUTPUTS:
+        np.testing.assert_array_equal(one[name], two[name], err_msg=name)
+
+
+def test_every_pair_within_the_support_is_met_once(perturbed_tank):
+    """M_a = -sum_b V_b r_ab (x) grad_a W is the identity for an interior particle of a
+    regular lattice (trace 2 in 2D): a pair met twice, or missed, would break it."""
+    s = perturbed_tank
+    n = s.n_active
+    out = fluid_rates(equations.fluid_fluid_rates, s)
+    h = s.params.smoothing_length
+    x, z = s.x[:n], s.z[:n]
+    interior = ((x > x.min() + 2 * h) & (x < x.max() - 2 * h)
+                & (z > z.min() + 2 * h) & (z < z.max() - 2 * h))
+    assert interior.sum() > 50
+    trace = out["m_xx"][:n][interior] + out["m_zz"][:n][interior]
+    np.testing.assert_allclose(trace, 2.0, rtol=0.05)
