@@ -22,6 +22,7 @@ include: "workflow/rules/scene.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyse.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/convergence.smk"
 
 
 rule all:

@@ -46,3 +46,7 @@ resources:
   threads: 1             # per simulation: two cases run side by side on 2 cores
   mem_mb: 2000
   runtime_min: 120
+
+convergence:             # `snakemake convergence` (speed against error; not part of `all`)
+  cases: [d0.326_H0.14, d0.326_H0.08, d0.206_H0.12]   # impact, quasi-standing, broken
+  dx: [0.03, 0.025, 0.02, 0.015]                      # m; the finest is the reference

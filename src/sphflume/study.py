@@ -124,6 +124,20 @@ def _cross_checks(config: dict, errors: list[str]) -> None:
                           f"geometry.mound_height = {low:g} < d < geometry.wall_crest = "
                           f"{high:g} m; at or below the mound height the wall toe is dry)")
     _resolve_cases(config, errors)
+    conv = config["convergence"]
+    if conv["cases"] and not errors:
+        known = {case.id for case in cases_from_config(config)}
+        for n, case_id in enumerate(conv["cases"]):
+            if case_id not in known:
+                errors.append(f"convergence.cases[{n}]: {case_id!r} is not a case id of this "
+                              f"config (allowed: {', '.join(sorted(known))})")
+    if len(set(conv["dx"])) != len(conv["dx"]):
+        errors.append(f"convergence.dx: {short_repr(conv['dx'])} repeats a value (allowed: "
+                      "distinct spacings)")
+    conv_end = conv.get("end_time", end_time)
+    if end > conv_end:
+        errors.append(f"convergence.end_time: {conv_end:g} s ends before analysis.window "
+                      f"{window} (allowed: end_time >= {end:g} s)")
 
 
 def validate_config(config, source: str = "config") -> dict:

@@ -83,6 +83,15 @@ properties:
     properties:
       periods: {type: number, exclusiveMinimum: 0, default: 1.0, description: "snapshot window length before end_time, in wave periods"}
       interval: {type: number, exclusiveMinimum: 0, default: 0.02, description: "time between snapshots, s"}
+  convergence:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "`snakemake convergence`: chosen cases re-run at a series of dx (speed against error)"
+    properties:
+      cases: {type: array, items: {type: string}, default: [], description: case ids from cases (or grid)}
+      dx: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.1}, default: [], description: particle spacings, m}
+      end_time: {type: number, exclusiveMinimum: 0, description: "simulated time, s (default: resolution.end_time)"}
   resources:
     type: object
     additionalProperties: false

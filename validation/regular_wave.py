@@ -1,0 +1,135 @@
+"""Regular-wave generation check in a flat flume (issue #4): height and wavelength of the
+generated wave against linear wavemaker theory.
+
+The paper's flume depth and period (h = 0.326 m, T = 1.3 s) with H = 0.06 m, first-order piston
+with active absorption; gauges every 0.1 m from 0.5 m to 2.5 m (beyond two water depths from the
+paddle: out of its evanescent near field). Each record is fitted at omega over two periods
+after the front (group velocity) has passed the farthest gauge and before the end-wall
+reflection is back, giving a complex amplitude Z(x). Reported: the generated height 2 |Z|
+(mean and spread over the gauges) against the target H, and the wavenumber from a
+least-squares fit Z(x) = A exp(-i k x) (the phase slope) against linear dispersion.
+Acceptance (issue #4): height within 7 %, wavelength within 3 %.
+
+Usage: python validation/regular_wave.py [--dx 0.02] [--alpha A] [--delta D] [--threads N]
+                                          [--out validation/out/regular_wave]
+``--alpha`` / ``--delta`` override the artificial viscosity and the density diffusion (the
+scene's physics defaults otherwise). Writes scene.yaml, forces.nc, gauges.csv, summary.json and
+regular_wave.png into --out, and prints the numbers.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from sphflume.flume.run import FlumeRun
+from sphflume.plots import style
+from sphflume.scene import write_scene
+from sphflume.validation.waves import clean_window, harmonic_amplitudes, harmonic_flume
+from sphflume.waves.dispersion import wavenumber
+
+DEPTH, HEIGHT, PERIOD = 0.326, 0.06, 1.3
+GAUGES = np.round(np.arange(0.5, 2.5 + 1e-9, 0.1), 6)
+HEIGHT_TOLERANCE, WAVELENGTH_TOLERANCE = 0.07, 0.03
+
+
+def fitted_wavenumber(x, z) -> float:
+    """k (rad/m) of the least-squares fit of unwrapped phases: arg Z(x) = phi0 - k x."""
+    phase = np.unwrap(np.angle(z))
+    slope, _ = np.polyfit(x, phase, 1)
+    return float(-slope)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dx", type=float, default=0.02)
+    ap.add_argument("--alpha", type=float, default=None)
+    ap.add_argument("--delta", type=float, default=None)
+    ap.add_argument("--threads", type=int, default=None)
+    ap.add_argument("--out", type=Path, default=Path("validation/out/regular_wave"))
+    args = ap.parse_args(argv)
+    out = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    ramp = 2.0 * PERIOD
+    t0, t1, _ = clean_window([PERIOD], DEPTH, GAUGES.max(), 1.0, ramp, duration=2 * PERIOD)
+    physics = {}
+    if args.alpha is not None:
+        physics["artificial_alpha"] = args.alpha
+    if args.delta is not None:
+        physics["density_diffusion"] = args.delta
+    scene = harmonic_flume(HEIGHT, PERIOD, DEPTH, args.dx, 1, GAUGES.tolist(), t1,
+                           ramp_time=ramp, physics=physics or None, warn=False)
+    path = write_scene(scene, out / "scene.yaml")
+    job = FlumeRun(path, out / "forces.nc", threads=args.threads, progress=True,
+                   log=lambda m: print(m, file=sys.stderr, flush=True))
+    print(f"dx = {args.dx:g} m, {job.solver.n} fluid particles, window {t0:.2f}-{t1:.2f} s, "
+          f"physics {physics or 'scene defaults'}", flush=True)
+    start = time.perf_counter()
+    job.settle()
+    result = job.run()
+    wall = time.perf_counter() - start
+    ds = xr.open_dataset(result.forces_path, decode_timedelta=False)
+    t = ds.time.values
+    inside = (t >= t0) & (t < t1)
+    z = harmonic_amplitudes(t[inside], ds.gauge_elevation.values[:, inside], [1 / PERIOD])[:, 0]
+    heights = 2.0 * np.abs(z)
+    k_fit = fitted_wavenumber(GAUGES, z)
+    k_lin = float(wavenumber(PERIOD, DEPTH))
+    height_error = float(heights.mean() / HEIGHT - 1.0)
+    wavelength_error = float(k_lin / k_fit - 1.0)
+    passed = abs(height_error) <= HEIGHT_TOLERANCE and abs(wavelength_error) <= WAVELENGTH_TOLERANCE
+    summary = {
+        "dx_m": args.dx, "particles": int(job.solver.n), "physics": physics,
+        "window_s": [t0, t1], "gauges_m": GAUGES.tolist(),
+        "height_mean_m": float(heights.mean()), "height_min_m": float(heights.min()),
+        "height_max_m": float(heights.max()), "height_error": height_error,
+        "height_slope_per_m": float(np.polyfit(GAUGES, heights, 1)[0]),
+        "wavelength_fit_m": 2 * math.pi / k_fit, "wavelength_linear_m": 2 * math.pi / k_lin,
+        "wavelength_error": wavelength_error, "passed": bool(passed),
+        "wall_seconds": wall, "steps": int(result.steps)}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    lines = ["x_m,height_m,phase_rad"]
+    lines += [f"{x:.3f},{hgt:.6g},{ph:.6g}" for x, hgt, ph in
+              zip(GAUGES, heights, np.unwrap(np.angle(z)))]
+    (out / "gauges.csv").write_text("\n".join(lines) + "\n")
+    print(f"height {heights.mean() * 1e3:.2f} mm (target {HEIGHT * 1e3:.0f} mm, "
+          f"{100 * height_error:+.1f} %; {heights.min() * 1e3:.2f}-{heights.max() * 1e3:.2f} mm "
+          f"over the gauges, slope {1e3 * summary['height_slope_per_m']:+.2f} mm/m); "
+          f"wavelength {2 * math.pi / k_fit:.3f} m (linear {2 * math.pi / k_lin:.3f} m, "
+          f"{100 * wavelength_error:+.1f} %): {'PASS' if passed else 'FAIL'}; wall {wall:.0f} s")
+    plot(GAUGES, heights, z, k_lin, summary, out / "regular_wave")
+    return 0 if passed else 1
+
+
+def plot(x, heights, z, k_lin, summary, stem: Path):
+    import matplotlib.pyplot as plt
+    style.apply()
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.5, 5.0), sharex=True)
+    ax1.plot(x, 1e3 * heights, "o-", label="SPH, 2|Z|")
+    ax1.axhline(1e3 * HEIGHT, color="k", ls="--", label="target H")
+    ax1.axhspan(1e3 * HEIGHT * (1 - HEIGHT_TOLERANCE), 1e3 * HEIGHT * (1 + HEIGHT_TOLERANCE),
+                color="0.9", label="±7 %")
+    ax1.set_ylabel("wave height (mm)")
+    ax1.legend(fontsize=8)
+    phase = np.unwrap(np.angle(z))
+    ax2.plot(x, phase - phase[0], "o", label="SPH phase")
+    ax2.plot(x, -k_lin * (x - x[0]), "k--", label="linear dispersion")
+    ax2.set_xlabel("distance from the paddle x (m)")
+    ax2.set_ylabel("phase - phase at first gauge (rad)")
+    ax2.legend(fontsize=8)
+    fig.suptitle(f"Regular wave H = {HEIGHT} m, T = {PERIOD} s, h = {DEPTH} m, "
+                 f"dx = {summary['dx_m']:g} m", fontsize=10)
+    fig.tight_layout()
+    for ext in ("png", "pdf"):
+        fig.savefig(f"{stem}.{ext}", dpi=150)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
