@@ -154,3 +154,21 @@ def test_case_inputs_from_config(root):
     kw = case_inputs_from_config(config, "d0.326_H0.14")
     assert kw["d"] == 0.326 and kw["H"] == 0.14 and kw["series"] == ("height",)
     assert kw["window"] == tuple(config["analysis"]["window"]) and kw["period"] == 1.3
+
+
+def test_mean_level_change_against_the_first_reading():
+    """A gauge at rest reading 1 mm (its bias), then a wave on a level raised by 2 mm: the
+    change is 2 mm whatever the bias; the gauge past the toe is left out of the offshore max."""
+    from sphflume.analysis.case import _mean_levels
+
+    t = np.arange(0.0, 10.0, 0.02)
+    wave = 0.05 * np.sin(2 * np.pi * t / T) * (t > 1.0)
+    eta = np.vstack([0.001 + wave + 0.002 * (t > 1.0),      # offshore, raised 2 mm
+                     -0.003 + wave - 0.0005 * (t > 1.0),    # offshore, lowered 0.5 mm
+                     wave + 0.010 * (t > 1.0)])             # on the structure: set-up 10 mm
+    ds = xr.Dataset({"gauge_elevation": (("gauge", "time"), eta)},
+                    coords={"time": t, "gauge": ["g_1L", "ref_1", "wall"],
+                            "gauge_x": ("gauge", [2.0, 3.0, 4.0])})
+    out = _mean_levels(ds, (3.0, 9.5), T, toe_x=3.62)
+    assert out["change_m"] == pytest.approx([0.002, -0.0005, 0.010], abs=2e-5)
+    assert out["max_abs_offshore_m"] == pytest.approx(0.002, abs=2e-5)

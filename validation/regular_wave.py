@@ -63,8 +63,13 @@ def main(argv=None) -> int:
         physics["artificial_alpha"] = args.alpha
     if args.delta is not None:
         physics["density_diffusion"] = args.delta
+    # the front of the ramped wave train travels from t = 0, not from half the ramp: the
+    # margin keeps the end-wall reflection out of the window (a first try without it had the
+    # reflection at the far gauges in the second half of the window: heights modulated +-25 %
+    # with half a wavelength along the flume, a partly standing wave)
     scene = harmonic_flume(HEIGHT, PERIOD, DEPTH, args.dx, 1, GAUGES.tolist(), t1,
-                           ramp_time=ramp, physics=physics or None, warn=False)
+                           ramp_time=ramp, margin_time=0.5 * ramp + PERIOD,
+                           physics=physics or None, warn=False)
     path = write_scene(scene, out / "scene.yaml")
     job = FlumeRun(path, out / "forces.nc", threads=args.threads, progress=True,
                    log=lambda m: print(m, file=sys.stderr, flush=True))

@@ -25,6 +25,8 @@ What :func:`analyse_case` computes (DESIGN section 5):
   ``reflection_prefix`` (default ``"ref"``, which the breakwater builder's ``ref_1..3`` gauges
   match), :func:`sphflume.waves.reflection.separate` over the whole periods of the analysis
   window, at the still-water depth d (the gauges stand on the flat bed before the mound).
+* **Mean water level**: per gauge, the mean elevation over the window's whole periods minus
+  the gauge's first reading, and the largest change offshore of the toe (``mean_level``).
 * **Run cost** from the file's attributes: dx, particle counts, steps, threads, wall time,
   ns per interaction, code version, physics hash.
 
@@ -237,6 +239,31 @@ def _reflection(ds, window, period: float, depth: float, prefix: str, toe_x: flo
     return base
 
 
+def _mean_levels(ds, window, period: float, toe_x: float | None) -> dict:
+    """Mean water level change per gauge: the mean elevation over the whole periods of the
+    window minus the gauge's first reading (the still level as the gauge method sees it, so its
+    bias cancels), m; and the largest |change| over the gauges offshore of the toe (x < toe_x),
+    where no wave set-up on the structure is expected (issue #9: within 1 mm)."""
+    out = {"gauges": [], "change_m": [], "max_abs_offshore_m": None}
+    if "gauge_elevation" not in ds or "gauge" not in ds.dims:
+        return out
+    names = [str(g) for g in np.atleast_1d(ds["gauge"].values)]
+    xs = np.asarray(ds["gauge_x"].values, dtype=float) if "gauge_x" in ds else None
+    t = np.asarray(ds["time"].values, dtype=float)
+    eta = np.asarray(ds["gauge_elevation"].transpose("gauge", "time").values, dtype=float)
+    start = max(window[0], t[0])
+    n_periods = int(math.floor((min(window[1], t[-1]) - start) / period + 1e-9))
+    if n_periods < 1:
+        return out
+    sel = (t >= start) & (t < start + n_periods * period - 1e-9)  # whole periods, half-open
+    change = np.nanmean(eta[:, sel], axis=1) - eta[:, 0]
+    offshore = [abs(float(c)) for c, x in zip(change, xs if xs is not None else [None] * len(
+        names)) if x is not None and (toe_x is None or x < toe_x) and np.isfinite(c)]
+    out.update(gauges=names, change_m=[float(c) for c in change],
+               max_abs_offshore_m=max(offshore) if offshore else None)
+    return out
+
+
 def analyse_case(forces_nc, period: float, window, lowpass_hz: float | None, *,
                  geometry: dict, d: float | None = None, H: float | None = None,
                  case: str | None = None, series=(), panel: str | None = None,
@@ -355,6 +382,7 @@ def analyse_case(forces_nc, period: float, window, lowpass_hz: float | None, *,
 
     reflection = _reflection(ds, window, period, d, reflection_prefix, geometry.get("toe_x"),
                              notes)
+    mean_level = _mean_levels(ds, window, period, geometry.get("toe_x"))
     run = {k: attrs.get(k) for k in RUN_ATTRIBUTES}
     n_fluid, n_wall = run.get("n_fluid"), run.get("n_wall")
     run["n_particles"] = (n_fluid + n_wall) if isinstance(n_fluid, int) and \
@@ -374,6 +402,7 @@ def analyse_case(forces_nc, period: float, window, lowpass_hz: float | None, *,
         "empirical": emp,
         "regime": regime,
         "reflection": reflection,
+        "mean_level": mean_level,
         "run": run,
         "notes": notes,
         "source": str(forces_nc),

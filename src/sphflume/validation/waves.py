@@ -108,12 +108,14 @@ def coupling_flume(record_file, periods, x_coupling: float, t_end: float, dx: fl
 
 
 def harmonic_flume(height: float, period: float, depth: float, dx: float, order: int,
-                   gauge_x, t_end: float, ramp_time: float | None = None, **kwargs):
+                   gauge_x, t_end: float, ramp_time: float | None = None,
+                   margin_time: float = 0.0, **kwargs):
     """Flat flume with a regular wave of ``order`` 1 or 2 and gauges at ``gauge_x``, just
-    long enough that the end-wall reflection reaches the farthest gauge after ``t_end``."""
+    long enough that the end-wall reflection (the group starting at half the ramp) reaches the
+    farthest gauge after ``t_end`` + ``margin_time`` (s)."""
     ramp = 2.0 * period if ramp_time is None else float(ramp_time)
     cg = float(group_velocity(period, depth))
-    length = _length_for(t_end, max(gauge_x), cg, ramp, dx)
+    length = _length_for(t_end + margin_time, max(gauge_x), cg, ramp, dx)
     return flat_flume(depth, height, period, dx, length=length, end_time=t_end,
                       gauge_x=list(gauge_x), wave={"order": int(order), "ramp_time": ramp},
                       **kwargs)
