@@ -161,7 +161,7 @@ class FlumeRun:
         if self.probes.n_gauges:
             values["gauge_elevation"] = self.probes.gauge_elevation(s)
         if self.paddle is not None:
-            values["paddle_position"] = self.paddle.position
+            values["paddle_position"] = self.paddle.displacement
             values["paddle_velocity"] = self.paddle.velocity(s.time, self.eta_paddle)
         self.recorder.append(s.time, values)
 
