@@ -40,7 +40,8 @@ benchmark: $(STAMP)
 validate: $(STAMP)
 	$(BIN)/python validation/coupling_bichromatic.py --dx 0.025; a=$$?; \
 	$(BIN)/python validation/second_order_harmonics.py --dx 0.025; b=$$?; \
-	exit $$((a || b))
+	$(BIN)/python validation/regular_wave.py --dx 0.02; c=$$?; \
+	exit $$((a || b || c))
 
 clean:
 	rm -rf results/study results/cases results/tables results/figures results/logs .snakemake
