@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 from sphflume.sph.eos import hydrostatic_density
-from sphflume.sph.boundary import WallParticles, polyline_wall
+from sphflume.sph.boundary import WallParticles, closed_wall, polyline_wall
 from sphflume.sph.kernel import SUPPORT
 from sphflume.sph.solver import Solver, SolverParams
 
@@ -41,9 +41,13 @@ def solver_params(scene, max_escaped: int | None = None) -> SolverParams:
 
 
 def scene_walls(scene) -> WallParticles:
-    """Wall particles of every fixed wall (group 0) and of the paddle face (PADDLE_GROUP)."""
+    """Wall particles of every fixed wall and block (group 0) and of the paddle face
+    (PADDLE_GROUP)."""
     spacing = WALL_SPACING_RATIO * scene.numerics.dx
     parts = [polyline_wall(w.array(), spacing, w.fluid_side, group=0) for w in scene.walls]
+    for block in scene.blocks:  # fixed blocks: closed outlines, water outside
+        wall = block.wall()
+        parts.append(closed_wall(wall.array(), spacing, wall.fluid_side, group=0))
     if scene.paddle is not None:
         face = scene.paddle.face()  # [[x0, z_min], [x0, z_max]], fluid on +x
         bottom, top = face[0], face[1]

@@ -107,6 +107,8 @@ class FlumeRun:
             probe_x=self.probes.probe_x, probe_z=self.probes.probe_z,
             probe_panel=self.probes.probe_panel, probe_name=self.probes.probe_name,
             gauges=[g.name for g in self.scene.gauges], gauge_x=self.probes.gauge_x,
+            blocks=self.probes.block_names, block_coords=self.probes.block_coords,
+            block_hydrostatic_force=self.probes.block_hydrostatic_force,
             series=self._series_names())
         times = run.all_snapshot_times()
         self.snapshots = SnapshotRecorder(times, self.solver.n,
@@ -131,6 +133,8 @@ class FlumeRun:
             names += ["probe_pressure", "probe_dry"]
         if self.probes.n_gauges:
             names.append("gauge_elevation")
+        if self.probes.block_names:
+            names += ["block_force_x", "block_force_z"]
         if self.scene.paddle is not None:
             names += ["paddle_position", "paddle_velocity"]
         return names
@@ -160,6 +164,8 @@ class FlumeRun:
                 values["wall_force"] = self.probes.panel_forces(p)
         if self.probes.n_gauges:
             values["gauge_elevation"] = self.probes.gauge_elevation(s)
+        if self.probes.block_names:
+            values["block_force_x"], values["block_force_z"] = self.probes.block_forces(s)
         if self.paddle is not None:
             values["paddle_position"] = self.paddle.position
             values["paddle_velocity"] = self.paddle.velocity(s.time, self.eta_paddle)

@@ -25,7 +25,7 @@ import xarray as xr
 SAMPLING_RULE = "value at the first solver step at or after each output time (no interpolation)"
 
 #: entity dimensions a series may have (None = one value per time)
-ENTITY_DIMS = ("panel", "probe", "gauge")
+ENTITY_DIMS = ("panel", "probe", "gauge", "block")
 
 #: global attributes the run loop is expected to pass to :meth:`SeriesRecorder.to_dataset`.
 EXPECTED_ATTRS = (
@@ -35,8 +35,18 @@ EXPECTED_ATTRS = (
     "wave_period_s", "depth_m", "complete",
 )
 
-STORAGE_NOTE = ("wall_force, probe_pressure and gauge_elevation are stored as float32 with zlib "
-                "compression (level 4); time, coordinates and paddle motion as float64")
+STORAGE_NOTE = ("wall_force, probe_pressure, gauge_elevation and block_force_x/z are stored as "
+                "float32 with zlib compression (level 4); time, coordinates and paddle motion "
+                "as float64")
+
+#: block coordinates (name -> units, long_name), each of dimension ``block``
+BLOCK_COORDS = {
+    "block_x": ("m", "x of the block's centre"),
+    "block_z": ("m", "z of the block's centre (vertical, from the bottom reference)"),
+    "block_width": ("m", "side of the block along its own x axis (bottom and top faces)"),
+    "block_height": ("m", "side of the block along its own z axis (left and right faces)"),
+    "block_angle": ("degree", "rotation of the block, counter-clockwise"),
+}
 
 
 @dataclass(frozen=True)
@@ -77,6 +87,14 @@ CONTRACT_SERIES: dict[str, SeriesSpec] = {s.name: s for s in (
                       "flag_meanings": "wet dry"}),
     SeriesSpec("gauge_elevation", "gauge", "m",
                "free-surface elevation above still water level", store_dtype="float32"),
+    SeriesSpec("block_force_x", "block", "N m-1",
+               "horizontal force of the water on the block per metre of width, pressure "
+               "integrated round its wetted faces (positive towards +x)",
+               store_dtype="float32"),
+    SeriesSpec("block_force_z", "block", "N m-1",
+               "vertical force of the water on the block per metre of width, pressure "
+               "integrated round its wetted faces (positive upwards)",
+               store_dtype="float32"),
     SeriesSpec("paddle_position", None, "m",
                "horizontal position of the piston paddle relative to its rest position"),
     SeriesSpec("paddle_velocity", None, "m s-1", "horizontal velocity of the piston paddle"),
@@ -142,6 +160,9 @@ class SeriesRecorder:
         and optional names. Probes are indexed 0..n-1 in this order.
     gauges, gauge_x:
         Free-surface gauge names and x positions (m).
+    blocks, block_coords, block_hydrostatic_force:
+        Block names, their coordinates (a dict with the keys of :data:`BLOCK_COORDS`, one
+        value per block) and each block's still-water force, shape (n_block, 2): x, z (N/m).
     series:
         Names of the series recorded (each append must give exactly these). Default: every
         contract series whose entity dimension is non-empty (paddle and escaped-particle series
@@ -160,6 +181,8 @@ class SeriesRecorder:
                  probe_panel: Sequence[str] | None = None,
                  probe_name: Sequence[str] | None = None,
                  gauges: Sequence[str] = (), gauge_x: Sequence[float] = (),
+                 blocks: Sequence[str] = (), block_coords: Mapping[str, Sequence[float]] | None = None,
+                 block_hydrostatic_force=None,
                  series: Iterable[str] | None = None,
                  extra_series: Iterable[SeriesSpec] = (),
                  t_start: float = 0.0, initial_capacity: int = 4096):
@@ -190,7 +213,21 @@ class SeriesRecorder:
             raise ValueError(f"probe_name must have {n_probe} entries")
         self.gauges = _as_str_array(gauges, "gauge names")
         self.gauge_x = _as_float_array(gauge_x, len(self.gauges), "gauge_x")
-        self._sizes = {"panel": n_panel, "probe": n_probe, "gauge": len(self.gauges)}
+        self.blocks = _as_str_array(blocks, "block names")
+        n_block = len(self.blocks)
+        coords = block_coords or {}
+        unknown = set(coords) - set(BLOCK_COORDS)
+        if unknown:
+            raise ValueError(f"unknown block coordinates {sorted(unknown)}; known: "
+                             f"{sorted(BLOCK_COORDS)}")
+        self.block_coords = {k: _as_float_array(coords.get(k, np.zeros(n_block)), n_block, k)
+                             for k in BLOCK_COORDS}
+        self.block_hydrostatic_force = (
+            np.zeros((n_block, 2)) if block_hydrostatic_force is None else
+            _as_float_array(block_hydrostatic_force, 2 * n_block,
+                            "block_hydrostatic_force").reshape(n_block, 2))
+        self._sizes = {"panel": n_panel, "probe": n_probe, "gauge": len(self.gauges),
+                       "block": n_block}
 
         specs = dict(CONTRACT_SERIES)
         for spec in extra_series:
@@ -338,6 +375,11 @@ class SeriesRecorder:
             prefix + "gauge_x": self.gauge_x.copy(),
             prefix + "time": self._time.view().copy(),
         }
+        if self._sizes["block"]:  # only with blocks (checkpoints without stay as they were)
+            out[prefix + "blocks"] = self.blocks.copy()
+            out[prefix + "block_hydrostatic_force"] = self.block_hydrostatic_force.copy()
+            for k, v in self.block_coords.items():
+                out[prefix + k] = v.copy()
         if self.probe_name is not None:
             out[prefix + "probe_name"] = self.probe_name.copy()
         for name, buf in self._buffers.items():
@@ -365,6 +407,9 @@ class SeriesRecorder:
             probe_name=(arrays[prefix + "probe_name"].tolist()
                         if prefix + "probe_name" in arrays else None),
             gauges=arrays[prefix + "gauges"].tolist(), gauge_x=arrays[prefix + "gauge_x"],
+            blocks=(arrays[prefix + "blocks"].tolist() if prefix + "blocks" in arrays else ()),
+            block_coords={k: arrays[prefix + k] for k in BLOCK_COORDS if prefix + k in arrays},
+            block_hydrostatic_force=arrays.get(prefix + "block_hydrostatic_force"),
             series=[n for n in config["series"] if n in CONTRACT_SERIES], extra_series=extra,
             initial_capacity=max(initial_capacity, len(arrays[prefix + "time"])),
         )
@@ -423,12 +468,25 @@ class SeriesRecorder:
                                  {"units": "m", "long_name": "gauge x position "
                                   "(from the paddle rest position)"})
 
+        if self._sizes["block"]:
+            coords["block"] = ("block", self.blocks.astype(object),
+                               {"long_name": "block name", "units": "1"})
+            for k, (units, long_name) in BLOCK_COORDS.items():
+                coords[k] = ("block", self.block_coords[k].copy(),
+                             {"units": units, "long_name": long_name})
+
         data_vars: dict[str, xr.Variable] = {}
         if self._sizes["panel"]:
             data_vars["hydrostatic_force"] = xr.Variable(
                 "panel", self.hydrostatic_force.copy(),
                 {"units": "N m-1", "long_name": "still-water hydrostatic force on the panel "
                  "(per metre of wall)"})
+        if self._sizes["block"]:
+            for axis, k in (("x", 0), ("z", 1)):
+                data_vars[f"block_hydrostatic_force_{axis}"] = xr.Variable(
+                    "block", self.block_hydrostatic_force[:, k].copy(),
+                    {"units": "N m-1", "long_name": f"still-water hydrostatic force on the "
+                     f"block, {axis} component (per metre of width)"})
         for name, spec in self.specs.items():
             values = self._buffers[name].view()
             attrs = {"units": spec.units, "long_name": spec.long_name}
@@ -444,7 +502,8 @@ class SeriesRecorder:
 
         ds = xr.Dataset(data_vars, coords=coords)
         ds["time"].encoding.update({"dtype": "float64", "_FillValue": None})
-        for c in ("probe_x", "probe_z", "gauge_x"):
+        for c in ("probe_x", "probe_z", "gauge_x", *BLOCK_COORDS,
+                  "block_hydrostatic_force_x", "block_hydrostatic_force_z"):
             if c in ds:
                 ds[c].encoding["_FillValue"] = None
         if "hydrostatic_force" in ds:

@@ -10,11 +10,22 @@
   it: it reads 0 Pa and is flagged dry (never NaN).
 - Force panel: the probes' pressures times the length each stands for, summed (midpoint rule),
   N per metre of wall; positive when the fluid pushes on the wall.
+- Block: probes ``offset`` out from each face (midpoint rule along the face). The pressure is
+  taken *at the face*: each particle's pressure is carried hydrostatically from its height to
+  the face point's, p_face = sum_b V_b W_b [p_b + rho_b g (z_b - z_face)] / sum_b V_b W_b with
+  W_b centred on the probe (:func:`face_pressure`; the wall pressure of Adami, Hu & Adams 2012,
+  eq. 27, for a wall at rest). Plain interpolation would be biased on a horizontal face: the
+  kernel there sees water on one side only, whose centroid lies away from the face, and in
+  still water that alone adds about rho0 g dx/3 on each of the top and bottom faces. The
+  force is F = sum over wetted probes of p_face (-n) ds (x and z, N per metre of width);
+  probes on faces in contact with another solid do not count (Block.force_matrix).
 """
 from __future__ import annotations
 
 import numpy as np
 
+from sphflume.sph import eos
+from sphflume.sph.interpolation import shepard_interpolate
 from sphflume.sph.solver import Solver, interpolate
 
 #: kernel volume fraction that defines the free surface
@@ -66,6 +77,31 @@ class Probes:
         self.hydrostatic_force = np.array([
             p.hydrostatic_force(scene.water_level, prm.rest_density, prm.gravity)
             for p in scene.force_panels])
+        # blocks: face probes apart from the pressure probes (not in the probe dimension)
+        self.block_names = [b.name for b in scene.blocks]
+        self.block_slices, self.block_matrices = [], []
+        xs, zs, zf = [np.zeros(0)], [np.zeros(0)], [np.zeros(0)]
+        start = 0
+        for block in scene.blocks:
+            base, points, _, _, _ = block.probe_layout()
+            xs.append(points[:, 0])
+            zs.append(points[:, 1])
+            zf.append(base[:, 1])
+            self.block_slices.append(slice(start, start + base.shape[0]))
+            self.block_matrices.append(block.force_matrix())
+            start += base.shape[0]
+        self.block_probe_x = np.concatenate(xs)
+        self.block_probe_z = np.concatenate(zs)
+        self.block_face_z = np.concatenate(zf)
+        self.block_hydrostatic_force = np.array([
+            b.hydrostatic_force(scene.water_level, prm.rest_density, prm.gravity)
+            for b in scene.blocks]).reshape(-1, 2)
+        self.block_coords = {
+            "block_x": [b.center[0] for b in scene.blocks],
+            "block_z": [b.center[1] for b in scene.blocks],
+            "block_width": [b.width for b in scene.blocks],
+            "block_height": [b.height for b in scene.blocks],
+            "block_angle": [b.angle for b in scene.blocks]}
 
     def gauge_elevation(self, solver: Solver, x=None) -> np.ndarray:
         """Free-surface elevation above still water (m) at the gauges (or at the given x)."""
@@ -90,9 +126,47 @@ class Probes:
         p = np.where(dry, 0.0, p)
         return p, dry.astype(np.int8)
 
+    def block_forces(self, solver: Solver) -> tuple[np.ndarray, np.ndarray]:
+        """Force of the water on each block (N per metre of width): (Fx, Fz), each (n_block,)."""
+        p = face_pressure(solver, self.block_probe_x, self.block_probe_z, self.block_face_z)
+        force = np.array([m @ p[s] for m, s in zip(self.block_matrices, self.block_slices)])
+        return force[:, 0].copy(), force[:, 1].copy()
+
     def panel_forces(self, pressure: np.ndarray) -> np.ndarray:
         """Force per metre of wall (N/m) on each panel from the probe pressures."""
         return np.array([np.sum(pressure[s] * self.probe_weight[s]) for s in self.panel_slices])
+
+
+def face_pressure(solver: Solver, px, pz, z_face) -> np.ndarray:
+    """Pressure (Pa) at wall points of height ``z_face`` seen from probes at (px, pz):
+
+        p_face = sum_b V_b W(r_probe - r_b) [p_b + rho_b g (z_b - z_face)] / sum_b V_b W(...)
+
+    (Adami, Hu & Adams 2012, J. Comput. Phys. 231, eq. 27, for a wall at rest: the normal
+    pressure gradient at a fixed wall is the hydrostatic one). Computed as <p + rho g z> -
+    g z_face <rho> with two Shepard interpolations. 0 where the probe is dry (volume fraction
+    below DRY_FRACTION).
+    """
+    px = np.ascontiguousarray(px, dtype=np.float64)
+    pz = np.ascontiguousarray(pz, dtype=np.float64)
+    if px.size == 0:
+        return np.zeros(0)
+    prm = solver.params
+    eos.update_pressure(solver.n_active, solver.rho, prm.rest_density, prm.stiffness,
+                        prm.ref_sound_speed, solver.p, solver.c)
+    g = solver.grid
+    h = prm.smoothing_length
+    carried = solver.p + solver.rho * prm.gravity * solver.z
+    mean_carried, fraction = np.zeros(px.size), np.zeros(px.size)
+    mean_rho, _ = np.zeros(px.size), np.zeros(px.size)
+    shepard_interpolate(px, pz, solver.x, solver.z, solver.rho, solver.mass, carried,
+                        solver.cell_start, g.x_min, g.z_min, g.size, g.nx, g.nz, h,
+                        mean_carried, fraction)
+    shepard_interpolate(px, pz, solver.x, solver.z, solver.rho, solver.mass, solver.rho,
+                        solver.cell_start, g.x_min, g.z_min, g.size, g.nx, g.nz, h,
+                        mean_rho, _)
+    p = mean_carried - prm.gravity * np.asarray(z_face, dtype=float) * mean_rho
+    return np.where(fraction < DRY_FRACTION, 0.0, p)
 
 
 def surface_from_fraction(fraction: np.ndarray, z: np.ndarray) -> np.ndarray:

@@ -5,7 +5,8 @@ adjacent regions never put two particles on top of each other; overlapping regio
 (a node is taken once, with the surface of the first region that contains it). A node belongs
 to a region when it lies inside the region's box (for a fill: below the level, between x_min
 and x_max, above the lowest wall vertex), on the fluid side of its nearest wall segment
-(the paddle face counts as a wall), and at least ``wall_clearance * dx`` from every wall.
+(the paddle face counts as a wall), outside every block, and at least ``wall_clearance * dx``
+from every wall and block.
 A cell is filled when its centre is below the level, so the water volume per column is within
 dx/2 of the exact one.
 """
@@ -112,6 +113,9 @@ def scene_fluid_particles(scene) -> FluidParticles:
         else:
             box = (region.x_min, region.x_max, min(z_floor, scene.domain.z_min), region.level)
         i, j = region_indices(box, dx, origin, segments, clearance)
+        if scene.blocks:  # blocks are solids: no water inside or within the clearance
+            keep = ~scene.in_blocks(*lattice_positions(i, j, dx, origin), clearance)
+            i, j = i[keep], j[keep]
         if seen:
             fresh = np.array([(a, b) not in seen for a, b in zip(i.tolist(), j.tolist())],
                              dtype=bool)

@@ -27,7 +27,7 @@ import yaml
 from sphflume.scene import geometry
 from sphflume.schema import InputError, schema_errors, short_repr
 from sphflume.scene.model import (
-    Box, FluidFill, FluidRectangle, ForcePanel, Gauge, Numerics, OpenBox, Paddle, Physics,
+    BLOCK_FACES, Block, Box, FluidFill, FluidRectangle, ForcePanel, Gauge, Numerics, OpenBox, Paddle, Physics,
     Probe, Run, Scene, SnapshotWindow, Wall, Wave, WaveComponents,
 )
 
@@ -49,6 +49,9 @@ MAX_WALL_CELLS = 1.0e7        # total wall length / dx
 MAX_SAMPLES = 1.0e8           # end_time * output rate, per series
 MAX_SNAPSHOTS = 100_000
 PANEL_PROBES_PER_DX = 100      # force-panel probes: spacing at least dx / 100
+MAX_BLOCK_PROBES = 1_000_000   # block face probes in all
+#: a block face point closer than this (times dx) to another solid lies on it (no water)
+BLOCK_CONTACT_DX = 0.01
 
 
 class SceneError(InputError):
@@ -296,13 +299,15 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
     physics = _build(Physics, data.get("physics"))
     physics = _replace(physics, shepard_every=int(physics.shepard_every))  # 30.0 is an integer
     walls = _resolve_walls(data["walls"], errors)
+    blocks = _resolve_blocks(data.get("blocks", []), dx, h, errors, notes)
     if errors:
         raise SceneError(errors, source)
+    block_walls = tuple(b.wall() for b in blocks)
 
     paddle_raw = data.get("paddle")
     raw_fluid = data["fluid"]
     domain = (_build(Box, data["domain"]) if data.get("domain") is not None
-              else _default_domain(walls, raw_fluid, paddle_raw, h))
+              else _default_domain(walls + block_walls, raw_fluid, paddle_raw, h))
     if not math.isfinite(h):
         errors.append(f"numerics.h_factor: h = h_factor * dx = {numerics.h_factor:g} * {dx:g} "
                       f"is not a finite length (allowed: a finite h)")
@@ -310,7 +315,7 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
         errors.append(f"domain: {_box(domain)} is empty (allowed: x_min < x_max and "
                       f"z_min < z_max)")
     else:
-        _check_size(domain, walls, dx, data.get("domain") is None, errors)
+        _check_size(domain, walls + block_walls, dx, data.get("domain") is None, errors)
     if errors:
         raise SceneError(errors, source)
 
@@ -386,7 +391,9 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
                                  Path(base_dir) if base_dir is not None else Path.cwd())
 
     gauges, probes, panels = _resolve_measurements(data, walls, paddle, domain, numerics,
-                                                   water_level, errors, notes)
+                                                   water_level, errors, notes, blocks)
+    if blocks:
+        blocks = _resolve_block_faces(blocks, walls, paddle, domain, numerics, errors, notes)
 
     shepard = None
     if data.get("shepard_region") is not None:
@@ -405,7 +412,7 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
         name=data.get("name", "scene"), description=data.get("description", ""),
         water_level=water_level, numerics=numerics, physics=physics, domain=domain,
         walls=walls, fluid=tuple(fluid), run=run, paddle=paddle, gauges=gauges, probes=probes,
-        force_panels=panels, shepard_region=shepard,
+        force_panels=panels, shepard_region=shepard, blocks=blocks,
     )
     # every region must produce particles
     from sphflume.scene.lattice import scene_fluid_particles
@@ -446,13 +453,14 @@ def _box(box: Box) -> str:
     return f"(x {box.x_min:g}..{box.x_max:g}, z {box.z_min:g}..{box.z_max:g})"
 
 
-def _resolve_measurements(data, walls, paddle, domain, numerics, water_level, errors, notes):
+def _resolve_measurements(data, walls, paddle, domain, numerics, water_level, errors, notes,
+                          blocks=()):
     """Gauges, probes and force panels: in the domain, not inside a solid, not behind the
     paddle's rearmost position x0 - S/2 (always dry). A probe or panel probe there is an
     error (solids are fixed: it would never see water); a gauge whose still-water point is
     inside a solid is a warning (water may reach its vertical line, as on a dry beach)."""
     dx = numerics.dx
-    solid = _SolidTest(walls, dx)
+    solid = _SolidTest(walls, dx, blocks)
     rear = None if paddle is None else paddle.x0 - 0.5 * _stroke(paddle, numerics.gravity)
 
     def behind_paddle(x, z):
@@ -534,7 +542,8 @@ class _SolidTest:
     """Which points lie strictly inside a solid: on the solid side of their nearest wall
     segment, not on the wall itself (the fixed walls; the paddle is checked apart)."""
 
-    def __init__(self, walls, dx):
+    def __init__(self, walls, dx, blocks=()):
+        self.blocks = tuple(blocks)
         a_list, b_list, s_list, self.owner = [], [], [], []
         for wall in walls:
             a, b = geometry.segments_of(wall.vertices)
@@ -553,7 +562,14 @@ class _SolidTest:
         j, dist = geometry.nearest_segment(x, z, self.a, self.b)
         a, b = self.a[j], self.b[j]
         cross = (b[:, 0] - a[:, 0]) * (z - a[:, 1]) - (b[:, 1] - a[:, 1]) * (x - a[:, 0])
-        return (cross * self.side[j] < 0.0) & (dist > self.tol), [self.owner[k] for k in j]
+        inside = (cross * self.side[j] < 0.0) & (dist > self.tol)
+        owner = [self.owner[k] for k in j]
+        for block in self.blocks:  # blocks apart: a face on the bed would tie with the bed
+            hit = block.contains(x, z, margin=self.tol) & ~inside
+            for k in np.flatnonzero(hit):
+                owner[k] = f"block {block.name!r}"
+            inside |= hit
+        return inside, owner
 
 
 #: wave fields of each type (the others are errors); ramp, absorption and drift are common
@@ -857,6 +873,175 @@ def _resolve_panel(n, raw, name, walls, dx, errors) -> ForcePanel | None:
                       normal=(float(normal[0]), float(normal[1])), wall=wall.name)
 
 
+# --- blocks ---------------------------------------------------------------------------------
+def _resolve_blocks(raw_blocks, dx, h, errors, notes) -> tuple[Block, ...]:
+    """Blocks from the file: names, sides at least dx, probe spacing and offset (the faces'
+    contacts come later, in :func:`_resolve_block_faces`)."""
+    blocks = []
+    total_probes = 0
+    for n, (raw, name) in enumerate(zip(raw_blocks, _names(raw_blocks, "block"))):
+        where = f"blocks[{n}] ({name})"
+        width, height = float(raw["width"]), float(raw["height"])
+        bad = False
+        for key, side in (("width", width), ("height", height)):
+            if not side >= dx * (1 - 1e-9):
+                errors.append(f"{where}.{key}: {side:g} m is below numerics.dx = {dx:g} m "
+                              f"(allowed: >= dx; a thinner block has no wall particles across "
+                              f"it)")
+                bad = True
+        spacing = raw.get("spacing")
+        spacing = dx if spacing is None else float(spacing)
+        finest = dx / PANEL_PROBES_PER_DX
+        if not finest <= spacing <= dx * (1 + 1e-9):
+            what = (f"larger than dx = {dx:g} m" if spacing > dx else
+                    f"smaller than dx/{PANEL_PROBES_PER_DX} = {finest:g} m")
+            errors.append(f"{where}.spacing: {spacing:g} m is {what} (allowed: dx/"
+                          f"{PANEL_PROBES_PER_DX} <= spacing <= dx)")
+            bad = True
+        if bad:
+            continue
+        offset = raw.get("offset")
+        dry = set(raw.get("dry_faces", []))
+        block = Block(name=name, center=_as_point(raw["center"]), width=width, height=height,
+                      angle=float(raw.get("angle", 0.0)), spacing=spacing,
+                      offset=dx if offset is None else float(offset),
+                      dry_faces=tuple(f for f in BLOCK_FACES if f in dry))
+        total_probes += 2.0 * (width + height) / spacing
+        if min(width, height) < 2.0 * h:
+            notes.append(f"{where}: its smaller side {min(width, height):g} m is below the "
+                         f"kernel support 2h = {2.0 * h:.3g} m; the probes of one face also "
+                         f"see the water beyond the opposite face")
+        blocks.append(block)
+    if total_probes > MAX_BLOCK_PROBES:
+        errors.append(f"blocks: {total_probes:.3g} face probes in all (allowed: at most "
+                      f"{MAX_BLOCK_PROBES:.0e}; use a larger spacing)")
+    _unique([b.name for b in blocks], "blocks", errors)
+    return tuple(blocks)
+
+
+def _block_local(block: Block, points) -> np.ndarray:
+    """Points (m, 2) in the block's own frame, its centre at the origin."""
+    a = math.radians(block.angle)
+    r = np.asarray(points, dtype=float).reshape(-1, 2) - np.asarray(block.center)
+    return np.column_stack([r[:, 0] * math.cos(a) + r[:, 1] * math.sin(a),
+                            -r[:, 0] * math.sin(a) + r[:, 1] * math.cos(a)])
+
+
+def _enters_block(block: Block, a, b, tol: float) -> bool:
+    """Whether segment a-b has a point inside the block shrunk by tol on every side."""
+    p, q = _block_local(block, [a, b])
+    hw, hh = 0.5 * block.width - tol, 0.5 * block.height - tol
+    if hw <= 0.0 or hh <= 0.0:
+        return False
+    with np.errstate(all="ignore"):
+        return _segment_enters_box(p, q, -hw, hw, -hh, hh)
+
+
+def _resolve_block_faces(blocks, walls, paddle, domain, numerics, errors, notes):
+    """Cross-field checks of the blocks and their wetted probes.
+
+    A block must lie in the domain, not cut into a wall or another block (touching is
+    allowed), and not stand inside a solid or in the band the paddle face sweeps. A face
+    probe whose face point lies within BLOCK_CONTACT_DX * dx of another solid (a wall
+    segment or another block's face) is in contact: no water acts there, it is not wetted;
+    so are the probes of ``dry_faces``. Every wetted probe point (after the offset) must lie
+    in the domain and not inside a solid.
+    """
+    dx = numerics.dx
+    tol = BLOCK_CONTACT_DX * dx
+    solid = _SolidTest(walls, dx, blocks)
+    wall_a, wall_b = [], []
+    for wall in walls:
+        a, b = geometry.segments_of(wall.vertices)
+        wall_a.append(a)
+        wall_b.append(b)
+    wall_a, wall_b = np.concatenate(wall_a), np.concatenate(wall_b)
+    band = None
+    if paddle is not None:
+        stroke = _stroke(paddle, numerics.gravity)
+        band = (paddle.x0 - 0.5 * stroke,
+                paddle.x0 + 0.5 * stroke + 2.0 * numerics.smoothing_length)
+    resolved = []
+    for n, block in enumerate(blocks):
+        where = f"blocks[{n}] ({block.name})"
+        corners = block.corners()
+        outside = [k for k, (cx, cz) in enumerate(corners) if not domain.contains(cx, cz)]
+        if outside:
+            errors.append(f"{where}.center: corner {_short(corners[outside[0]].round(9).tolist())} "
+                          f"lies outside the domain {_box(domain)} (allowed: a block inside "
+                          f"the domain)")
+            continue
+        problem = None
+        for wall in walls:
+            v = wall.array()
+            hit = next(((a, b) for a, b in zip(v[:-1], v[1:]) if _enters_block(block, a, b, tol)),
+                       None)
+            if hit is not None:
+                problem = (f"{where}: wall {wall.name!r} (segment {hit[0].tolist()} -> "
+                           f"{hit[1].tolist()}) cuts into the block (allowed: a block resting "
+                           f"on a wall or clear of it)")
+                break
+        if problem is None:
+            inside, owner = _SolidTest(walls, dx).inside([block.center[0]], [block.center[1]])
+            if inside[0]:
+                problem = (f"{where}.center: {list(block.center)} lies inside a solid (behind "
+                           f"{owner[0]}) (allowed: a block in the water or resting on a wall)")
+        if problem is None:
+            for m, other in enumerate(blocks[:n]):
+                a, b = other.face_segments()
+                a2, b2 = block.face_segments()
+                if (any(_enters_block(block, p, q, tol) for p, q in zip(a, b))
+                        or any(_enters_block(other, p, q, tol) for p, q in zip(a2, b2))
+                        or other.contains(*block.center, margin=tol)
+                        or block.contains(*other.center, margin=tol)):
+                    problem = (f"{where}: overlaps blocks[{m}] ({other.name}) (allowed: blocks "
+                               f"that touch or stand apart)")
+                    break
+        if problem is None and band is not None:
+            hit = _wall_in_band([block.wall()], band[0], band[1], paddle.z_min, paddle.z_max)
+            if hit is not None:
+                problem = (f"{where}: the block enters the band the paddle face sweeps, x = "
+                           f"{band[0]:.4g}..{band[1]:.4g} m (x0 +- S/2, 2h kept in front) "
+                           f"(allowed: a block clear of the paddle's travel)")
+        if problem is not None:
+            errors.append(problem)
+            continue
+        base, points, _, _, face = block.probe_layout()
+        # contact: the face point lies on a wall segment or on another block's face
+        near = geometry.nearest_segment(base[:, 0], base[:, 1], wall_a, wall_b)[1] <= tol
+        for other in blocks:
+            if other is not block:
+                a, b = other.face_segments()
+                near |= geometry.point_segment_distance(base[:, 0], base[:, 1], a, b).min(
+                    axis=1) <= tol
+        wetted = ~near & ~np.isin(face, [BLOCK_FACES.index(f) for f in block.dry_faces])
+        block = _replace(block, wetted=tuple(bool(w) for w in wetted))
+        wet = np.flatnonzero(wetted)
+        if wet.size == 0:
+            notes.append(f"{where}: no face is wetted (every face lies on another solid or is "
+                         f"in dry_faces); its force is always 0")
+        px, pz = points[wet, 0], points[wet, 1]
+        inside, owner = solid.inside(px, pz)
+        checks = [(~np.asarray(domain.contains(px, pz)),
+                   lambda k: f"outside the domain {_box(domain)}"),
+                  (inside, lambda k: f"inside a solid ({owner[k]})")]
+        if band is not None:
+            checks.append(((px < band[0]) & (pz >= paddle.z_min) & (pz <= paddle.z_max),
+                           lambda k: "behind the paddle's rearmost position"))
+        for bad, what in checks:
+            if bad.any():
+                k = int(np.flatnonzero(bad)[0])
+                face_name = BLOCK_FACES[face[wet[k]]]
+                errors.append(f"{where}.offset: a probe of face {face_name!r} at "
+                              f"{[round(float(px[k]), 9), round(float(pz[k]), 9)]}, "
+                              f"{block.offset:g} m from the face, lies {what(k)}: a gap "
+                              f"narrower than the offset (allowed: the face resting on the "
+                              f"solid, a gap of at least the offset, or the face in dry_faces)")
+                break
+        resolved.append(block)
+    return tuple(resolved)
+
+
 def _resolve_run(raw, errors) -> Run:
     end_time = float(raw["end_time"])
     windows = []
@@ -951,6 +1136,10 @@ def scene_to_dict(scene: Scene) -> dict:
         p = scene.paddle
         out["paddle"] = {"x0": p.x0, "z_min": p.z_min, "z_max": p.z_max, "depth": p.depth,
                          "wave": _wave_to_dict(p.wave)}
+    if scene.blocks:  # written only when there are blocks (other scenes stay as they were)
+        out["blocks"] = [{"name": b.name, "center": b.center, "width": b.width,
+                          "height": b.height, "angle": b.angle, "dry_faces": b.dry_faces,
+                          "spacing": b.spacing, "offset": b.offset} for b in scene.blocks]
     if scene.shepard_region is not None:
         out["shepard_region"] = {f.name: getattr(scene.shepard_region, f.name)
                                  for f in fields(OpenBox)}

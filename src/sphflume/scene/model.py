@@ -18,7 +18,8 @@ from sphflume.scene import geometry
 __all__ = [
     "Numerics", "Physics", "Box", "OpenBox", "Wall", "FluidRectangle", "FluidFill", "Wave",
     "WaveComponents",
-    "Paddle", "Gauge", "Probe", "ForcePanel", "SnapshotWindow", "Run", "Scene", "DEFAULT_H_FACTOR",
+    "Paddle", "Gauge", "Probe", "ForcePanel", "Block", "BLOCK_FACES", "SnapshotWindow", "Run",
+    "Scene", "DEFAULT_H_FACTOR",
 ]
 
 #: h = 0.92 sqrt(2) dx (SPHysics 2D; DESIGN section 3)
@@ -325,6 +326,133 @@ class ForcePanel:
         return 0.5 * max(p1, p2) * wet * self.length
 
 
+#: faces of a block, named in its own frame (before the rotation), in counter-clockwise order
+BLOCK_FACES = ("bottom", "right", "top", "left")
+
+
+@dataclass(frozen=True)
+class Block:
+    """A fixed rectangular solid (an armour unit) with the water around it: a closed wall plus
+    a force record (Didier et al. 2012b model porous armour as such blocks).
+
+    The block is ``width`` x ``height`` (m) in its own frame, rotated by ``angle`` (degrees,
+    counter-clockwise) about ``center``. Each face carries force-panel probes ``spacing`` apart
+    (centres of equal sub-segments), ``offset`` into the fluid along the face's outward normal.
+    ``wetted`` (resolved by the loader, one flag per probe, faces in BLOCK_FACES order) is
+    False where the face lies on another solid (the underlayer, another block) or on a face
+    named in ``dry_faces``: no water acts there. The force on the block is
+    F = sum_k wetted_k p_k (-n_k) ds_k (N per metre of width); docs/scene.md ("blocks").
+    """
+
+    name: str
+    center: Point
+    width: float
+    height: float
+    angle: float = 0.0
+    spacing: float | None = None  # resolved: dx
+    offset: float | None = None  # resolved: dx
+    dry_faces: tuple[str, ...] = ()
+    wetted: tuple[bool, ...] = ()  # resolved: contact detection and dry_faces
+
+    def _axes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Unit vectors of the block's own x and z axes in the flume frame."""
+        a = math.radians(self.angle)
+        return np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
+
+    def corners(self) -> np.ndarray:
+        """(4, 2) corners, counter-clockwise from the bottom left (own frame)."""
+        ex, ez = self._axes()
+        c = np.asarray(self.center, dtype=float)
+        hw, hh = 0.5 * self.width, 0.5 * self.height
+        return np.array([c - hw * ex - hh * ez, c + hw * ex - hh * ez,
+                         c + hw * ex + hh * ez, c - hw * ex + hh * ez])
+
+    def face_segments(self) -> tuple[np.ndarray, np.ndarray]:
+        """Start and end points (each (4, 2)) of the faces in BLOCK_FACES order, travelled
+        counter-clockwise (the block on the left, the water on the right)."""
+        c = self.corners()
+        return c, np.roll(c, -1, axis=0)
+
+    def face_normals(self) -> np.ndarray:
+        """(4, 2) outward unit normals (out of the block, into the water) of the faces."""
+        ex, ez = self._axes()
+        return np.array([-ez, ex, ez, -ex])
+
+    def face_lengths(self) -> tuple[float, float, float, float]:
+        return (self.width, self.height, self.width, self.height)
+
+    def wall(self) -> Wall:
+        """The block's outline as a closed wall polyline, counter-clockwise from the middle of
+        the bottom face back to it, water on the right (so every corner is a convex corner
+        seen from the water and gets a fan of wall particles; sph.boundary.closed_wall)."""
+        a, b = self.face_segments()
+        mid = 0.5 * (a[0] + b[0])
+        loop = [mid, b[0], b[1], b[2], b[3], mid]
+        return Wall(name=self.name, vertices=tuple((float(x), float(z)) for x, z in loop),
+                    fluid_side="right")
+
+    def probes_per_face(self) -> tuple[int, ...]:
+        """Number of probes on each face: ceil(length / spacing)."""
+        spacing = self.spacing
+        return tuple(max(1, math.ceil(length / spacing - 1e-9)) for length in self.face_lengths())
+
+    def probe_layout(self):
+        """Per probe (all faces, BLOCK_FACES order): face point (n, 2) at the centre of its
+        sub-segment, probe point (n, 2) = face point + offset * normal, outward normal (n, 2),
+        sub-segment length ds (n,) and face index (n,)."""
+        a, b = self.face_segments()
+        normals = self.face_normals()
+        base, normal, ds, face = [], [], [], []
+        for k, n_probes in enumerate(self.probes_per_face()):
+            s = (np.arange(n_probes) + 0.5) / n_probes
+            base.append(a[k] + s[:, None] * (b[k] - a[k]))
+            normal.append(np.repeat(normals[k][None, :], n_probes, axis=0))
+            ds.append(np.full(n_probes, self.face_lengths()[k] / n_probes))
+            face.append(np.full(n_probes, k, dtype=np.int64))
+        base = np.concatenate(base)
+        normal = np.concatenate(normal)
+        return (base, base + self.offset * normal, normal, np.concatenate(ds),
+                np.concatenate(face))
+
+    def contains(self, x, z, margin: float = 0.0) -> np.ndarray:
+        """True where (x, z) lies inside the block shrunk by ``margin`` on every side (a
+        negative margin grows it)."""
+        ex, ez = self._axes()
+        rx = np.asarray(x, dtype=float) - self.center[0]
+        rz = np.asarray(z, dtype=float) - self.center[1]
+        u = rx * ex[0] + rz * ex[1]
+        v = rx * ez[0] + rz * ez[1]
+        return ((np.abs(u) < 0.5 * self.width - margin)
+                & (np.abs(v) < 0.5 * self.height - margin))
+
+    def force_matrix(self) -> np.ndarray:
+        """(2, n_probes) M with [Fx, Fz] = M @ p (N/m): column k is -n_k ds_k for a wetted
+        probe, 0 for a probe on a face in contact (water pushes a face along -n)."""
+        _, _, normal, ds, _ = self.probe_layout()
+        wet = np.asarray(self.wetted, dtype=float) if self.wetted else np.ones(ds.size)
+        return -(normal * (ds * wet)[:, None]).T
+
+    def hydrostatic_force(self, water_level: float, rest_density: float,
+                          gravity: float) -> np.ndarray:
+        """Still-water force [Fx, Fz] (N/m) on the wetted probe sub-segments, exact: each
+        sub-segment's int rho0 g (z_swl - z)^+ ds (ForcePanel.hydrostatic_force) along -n.
+        For a fully submerged block with every face wetted it is [0, rho0 g width height]
+        (Archimedes); for a block on the bed, the weight of the water column above it."""
+        base, _, normal, ds, face = self.probe_layout()
+        wet = np.asarray(self.wetted, dtype=bool) if self.wetted else np.ones(ds.size, bool)
+        a, b = self.face_segments()
+        total = np.zeros(2)
+        for k in np.flatnonzero(wet):
+            direction = (b[face[k]] - a[face[k]]) / self.face_lengths()[face[k]]
+            start = base[k] - 0.5 * ds[k] * direction
+            end = base[k] + 0.5 * ds[k] * direction
+            piece = ForcePanel(name="", start=(float(start[0]), float(start[1])),
+                               end=(float(end[0]), float(end[1])), n_probes=1, offset=0.0,
+                               normal=(float(normal[k, 0]), float(normal[k, 1])), wall="")
+            total -= normal[k] * piece.hydrostatic_force(water_level, rest_density, gravity)
+        return total
+
+
 @dataclass(frozen=True)
 class SnapshotWindow:
     start: float
@@ -372,6 +500,7 @@ class Scene:
     probes: tuple[Probe, ...] = ()
     force_panels: tuple[ForcePanel, ...] = ()
     shepard_region: OpenBox | None = None
+    blocks: tuple[Block, ...] = ()
     # non-fatal findings of the loader's cross-field checks (also issued as SceneWarning)
     warnings: tuple[str, ...] = field(default=(), compare=False)
 
@@ -390,6 +519,19 @@ class Scene:
             b_list.append(face[1:])
             s_list.append(np.array([-1.0]))
         return np.concatenate(a_list), np.concatenate(b_list), np.concatenate(s_list)
+
+    def in_blocks(self, x, z, clearance: float = 0.0) -> np.ndarray:
+        """True where (x, z) lies inside a block or closer than ``clearance`` (m) to one
+        (the fluid lattice leaves those nodes empty, as it does within the wall clearance)."""
+        x = np.asarray(x, dtype=float).ravel()
+        z = np.asarray(z, dtype=float).ravel()
+        hit = np.zeros(x.size, dtype=bool)
+        tol = 1e-9 * max(clearance, 1e-12)
+        for block in self.blocks:
+            a, b = block.face_segments()
+            dist = geometry.point_segment_distance(x, z, a, b).min(axis=1)
+            hit |= block.contains(x, z) | (dist < clearance - tol)
+        return hit
 
     def paddle_depth(self) -> float:
         if self.paddle is None or self.paddle.depth is None:

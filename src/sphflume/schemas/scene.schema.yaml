@@ -113,6 +113,11 @@ properties:
     type: array
     default: []
     items: {type: object, $ref: "#/$defs/force_panel"}
+  blocks:
+    type: array
+    default: []
+    description: fixed rectangular blocks (armour units) whose force is recorded
+    items: {type: object, $ref: "#/$defs/block"}
   shepard_region:
     description: the Shepard filter acts only on fluid particles inside this box (null = everywhere)
     type: [object, "null"]
@@ -309,3 +314,33 @@ $defs:
         minimum: 0
         default: null
         description: "distance of the probes from the wall into the fluid, m (null = dx)"
+  block:
+    type: object
+    additionalProperties: false
+    required: [center, width, height]
+    properties:
+      name: {type: string, description: unique name (default block0, block1, ...)}
+      center: {$ref: "#/$defs/point", description: "[x, z] of the block's centre, m"}
+      width: {type: number, exclusiveMinimum: 0, description: "side along the block's own x axis (bottom and top faces), m; at least dx"}
+      height: {type: number, exclusiveMinimum: 0, description: "side along the block's own z axis (left and right faces), m; at least dx"}
+      angle:
+        type: number
+        minimum: -360
+        maximum: 360
+        default: 0.0
+        description: rotation of the block counter-clockwise about its centre, degrees
+      dry_faces:
+        type: array
+        default: []
+        items: {enum: [bottom, right, top, left]}
+        description: "faces (in the block's own frame) that no water reaches, besides those found lying on another solid"
+      spacing:
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: null
+        description: "probe spacing along each face, m, dx/100 to dx (null = dx)"
+      offset:
+        type: [number, "null"]
+        minimum: 0
+        default: null
+        description: "distance of the face probes from the block into the water, m (null = dx)"

@@ -119,3 +119,22 @@ def polyline_wall(vertices, spacing: float, fluid_side: str = "left", group: int
     n = len(xs)
     return WallParticles(np.array(xs), np.array(zs), np.array(nxs), np.array(nzs),
                          np.array(sps), np.full(n, group, dtype=np.int64), np.array(ghosts))
+
+
+def closed_wall(vertices, spacing: float, fluid_side: str = "right", group: int = 0,
+                fan_step_deg: float = 10.0) -> WallParticles:
+    """Wall particles round a closed polyline (first vertex == last vertex).
+
+    The first and last vertices must be the same point in the middle of a straight side
+    (a block's outline starts at the middle of its bottom face), so that every corner is an
+    interior vertex of the polyline and gets its corner treatment (a fan where convex); the
+    particle :func:`polyline_wall` puts at the end, a copy of the first one, is dropped.
+    """
+    verts = np.asarray(vertices, dtype=float)
+    if verts.ndim != 2 or len(verts) < 4 or not np.array_equal(verts[0], verts[-1]):
+        raise ValueError("a closed wall needs at least three sides and its first vertex "
+                         "repeated at the end")
+    part = polyline_wall(verts, spacing, fluid_side, group, fan_step_deg)
+    keep = slice(0, part.size - 1)
+    return WallParticles(part.x[keep], part.z[keep], part.normal_x[keep], part.normal_z[keep],
+                         part.spacing[keep], part.group[keep], part.ghost_weight[keep])
