@@ -42,7 +42,8 @@ def _tank():
 
 
 def _flume():
-    """A resolved flat flume with every optional block used: panel, probes, windows, Shepard."""
+    """A resolved flat flume with every optional block used: panel, probes, windows, Shepard,
+    blocks."""
     doc = scene_to_dict(flat_flume(0.3, 0.1, 1.3, 0.025, length=2.0, warn=False))
     doc["force_panels"] = [{"name": "end", "start": [2.0, 0.0], "end": [2.0, 0.4],
                             "spacing": 0.02, "offset": 0.025}]
@@ -53,6 +54,9 @@ def _flume():
                       checkpoint_interval=1.0, end_time=2.0)
     doc["fluid"].append({"type": "rectangle", "name": "box", "x_min": 1.0, "x_max": 1.5,
                          "z_min": 0.3, "z_max": 0.35})
+    doc["blocks"] = [{"name": "on_bed", "center": [1.3, 0.03], "width": 0.1, "height": 0.06},
+                     {"name": "tilted", "center": [1.7, 0.15], "width": 0.1, "height": 0.05,
+                      "angle": 20.0, "dry_faces": ["top"], "spacing": 0.02, "offset": 0.025}]
     return doc
 
 
@@ -99,7 +103,7 @@ def test_every_kind_of_mutation_is_generated(scene_docs):
                      "missing_required", "bad_enum", "too_few_items", "too_many_items"}
     paths = {str(loc.path[0]) for loc in locs if loc.path}
     assert paths >= {"numerics", "physics", "domain", "walls", "fluid", "paddle", "gauges",
-                     "probes", "force_panels", "shepard_region", "run"}
+                     "probes", "force_panels", "blocks", "shepard_region", "run"}
 
 
 # --- random numbers anywhere: a scene or a SceneError, never another exception --------------

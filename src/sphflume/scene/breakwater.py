@@ -34,6 +34,7 @@ __all__ = [
     "breakwater_dimensions",
     "flat_flume",
     "still_tank",
+    "armour_blocks",
 ]
 
 #: the paper's breakwater (section 3.1), also config/config.yaml ``geometry``
@@ -93,6 +94,7 @@ def composite_breakwater(
     name: str | None = None,
     absorption: bool = True,
     reflection_offset: float = 0.5,
+    armour: dict | None = None,
     numerics: dict | None = None,
     physics: dict | None = None,
     run: dict | None = None,
@@ -108,6 +110,8 @@ def composite_breakwater(
     wall. Force panel ``wall`` on the seaward face from the berm top to the crest, probes
     spaced <= dx, offset dx into the fluid. Probes ``wall_berm`` and ``wall_swl`` dx in front
     of the wall at the berm top + dx and at the still-water level (when below the crest).
+    ``armour``: keyword arguments of :func:`armour_blocks` (e.g. ``{"n_slope": 3, "n_berm":
+    1}``) to lay fixed rectangular blocks on the slope and the berm (none by default).
     """
     dims = breakwater_dimensions(toe_x, mound_height, slope, berm_width, wall_crest)
     x_wall = dims["x_wall"]
@@ -168,12 +172,48 @@ def composite_breakwater(
                           "n_probes": max(1, math.ceil(panel_height / num["dx"] - 1e-9)),
                           "offset": num["dx"]}],
         "shepard_region": {"x_min": dims["x_shepard"]},
+        "blocks": (armour_blocks(toe_x=toe_x, mound_height=mound_height, slope=slope,
+                                 berm_width=berm_width, **armour) if armour else []),
         "run": _merge({"end_time": end_time, "force_rate": 1000.0, "gauge_rate": 50.0,
                        "snapshot_windows": [{"start": max(0.0, end_time - T), "end": end_time,
                                              "interval": T / 20.0}],
                        "checkpoint_interval": 5.0}, run),
     }
     return scene_from_dict(scene, source=f"composite_breakwater(d={d:g}, H={H:g})", warn=warn)
+
+
+def armour_blocks(*, toe_x: float = 3.62, mound_height: float = 0.181, slope: float = 3.0,
+                  berm_width: float = 0.2, n_slope: int = 3, n_berm: int = 1,
+                  width: float = 0.1, height: float = 0.06, gap: float = 0.04,
+                  berm_gap: float = 0.05) -> list[dict]:
+    """Scene ``blocks`` for an armour layer on the mound (the impermeable underlayer): porous
+    armour as fixed rectangular blocks (Didier et al. 2012b).
+
+    ``n_slope`` blocks of ``width`` x ``height`` (m) lie on the seaward slope, rotated to it
+    (angle atan(1/slope)), their bottom faces on it, ``gap`` (m, along the slope) apart and
+    centred on the middle of the slope; ``n_berm`` blocks stand on the berm, the first
+    ``berm_gap`` from the slope-berm edge, ``gap`` apart. Names ``slope0..``, ``berm0..``.
+    """
+    angle = math.atan2(1.0, slope)
+    along = (math.cos(angle), math.sin(angle))
+    normal = (-math.sin(angle), math.cos(angle))
+    slope_length = mound_height * math.hypot(1.0, slope)
+    first = 0.5 * slope_length - 0.5 * (n_slope * width + (n_slope - 1) * gap)
+    blocks = []
+    for k in range(n_slope):
+        s = first + k * (width + gap) + 0.5 * width
+        blocks.append({"name": f"slope{k}",
+                       "center": [toe_x + s * along[0] + 0.5 * height * normal[0],
+                                  s * along[1] + 0.5 * height * normal[1]],
+                       "width": width, "height": height, "angle": math.degrees(angle)})
+    x_edge = toe_x + slope * mound_height
+    for k in range(n_berm):
+        x = x_edge + berm_gap + k * (width + gap) + 0.5 * width
+        if x + 0.5 * width > x_edge + berm_width:
+            raise ValueError(f"armour: berm block {k} does not fit on the {berm_width:g} m berm")
+        blocks.append({"name": f"berm{k}", "center": [x, mound_height + 0.5 * height],
+                       "width": width, "height": height})
+    return blocks
 
 
 def breakwater_from_config(config: dict, d: float, H: float, **overrides) -> Scene:

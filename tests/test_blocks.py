@@ -1,0 +1,275 @@
+"""Blocks (porous armour as fixed rectangular solids, Didier et al. 2012b): scene fields, loader
+checks, wall particles, fluid lattice, the force record and the still-water checks."""
+import copy
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphflume.flume.build import build_solver
+from sphflume.flume.run import FlumeRun
+from sphflume.io import SeriesRecorder
+from sphflume.probes import Probes
+from sphflume.probes.measure import face_pressure
+from sphflume.scene import SceneError, scene_from_dict, scene_to_dict, write_scene
+from sphflume.scene.breakwater import armour_blocks, composite_breakwater
+from sphflume.scene.model import BLOCK_FACES
+from sphflume.sph.boundary import closed_wall
+from sphflume.sph.solver import interpolate
+
+RHO, G = 1000.0, 9.81
+DX = 0.025
+LEVEL = 0.4
+#: fully submerged, clear of the bed (buoyancy rho0 g A), and resting on the bed (the weight of
+#: the water column above it, rho0 g (d - z_top) W, downwards); A = 0.02 m^2, W = 0.2 m
+FLOAT = {"name": "float", "center": [0.3, 0.2], "width": 0.2, "height": 0.1}
+ON_BED = {"name": "bed", "center": [0.75, 0.05], "width": 0.2, "height": 0.1}
+
+
+def tank(*blocks, dx=DX, **physics):
+    return {
+        "name": "block_tank",
+        "numerics": {"dx": dx},
+        "physics": {"sps": False, "shepard_every": 0, **physics},
+        "walls": [{"name": "tank", "vertices": [[0, 0.6], [0, 0], [1, 0], [1, 0.6]],
+                   "fluid_side": "left"}],
+        "fluid": [{"type": "fill", "level": LEVEL}],
+        "blocks": [copy.deepcopy(b) for b in blocks],
+        "run": {"end_time": 1.0},
+    }
+
+
+def messages(doc):
+    with pytest.raises(SceneError) as info:
+        scene_from_dict(doc, warn=False)
+    return info.value.messages
+
+
+def buoyancy(block):
+    return RHO * G * block["width"] * block["height"]
+
+
+def column_weight(block):
+    top = block["center"][1] + 0.5 * block["height"]
+    return RHO * G * (LEVEL - top) * block["width"]
+
+
+# --- scene fields and loader ----------------------------------------------------------------
+def test_blocks_resolve_and_round_trip():
+    rotated = {"name": "tilted", "center": [0.5, 0.28], "width": 0.1, "height": 0.05,
+               "angle": 30.0, "dry_faces": ["left"], "spacing": 0.01}
+    scene = scene_from_dict(tank(FLOAT, ON_BED, rotated), warn=False)
+    by_name = {b.name: b for b in scene.blocks}
+    assert by_name["float"].spacing == DX and by_name["float"].offset == DX
+    assert all(by_name["float"].wetted)
+    # the bed block's bottom face lies on the bed: its probes are not wetted, the rest are
+    bed = by_name["bed"]
+    face = bed.probe_layout()[4]
+    assert not any(np.array(bed.wetted)[face == 0]) and all(np.array(bed.wetted)[face != 0])
+    tilted = by_name["tilted"]
+    face = tilted.probe_layout()[4]
+    assert tilted.probes_per_face() == (10, 5, 10, 5)
+    assert np.array_equal(np.array(tilted.wetted), face != BLOCK_FACES.index("left"))
+    again = scene_from_dict(scene_to_dict(scene), warn=False)
+    assert again == scene
+
+
+def test_contact_is_found_per_probe_on_another_block():
+    # a narrow block resting on the middle of the bed block: only the covered part of the
+    # bed block's top face is dry, and the narrow block's bottom face
+    top = {"name": "top", "center": [0.75, 0.125], "width": 0.1, "height": 0.05}
+    scene = scene_from_dict(tank(ON_BED, top), warn=False)
+    bed, upper = scene.blocks
+    base, _, _, _, face = bed.probe_layout()
+    on_top = face == 2
+    covered = np.abs(base[:, 0] - 0.75) < 0.05
+    assert np.array_equal(~np.array(bed.wetted)[on_top], covered[on_top])
+    assert not any(np.array(upper.wetted)[upper.probe_layout()[4] == 0])
+
+
+def test_scene_without_blocks_pays_nothing():
+    doc = tank()
+    doc.pop("blocks")
+    scene = scene_from_dict(doc, warn=False)
+    assert scene.blocks == () and "blocks" not in scene_to_dict(scene)
+    rec = SeriesRecorder(1000.0)
+    assert "block_force_x" not in rec.specs
+    assert "block" not in rec.to_dataset().dims
+
+
+@pytest.mark.parametrize("change, expected", [
+    ({"width": 0.01}, "blocks[0] (float).width: 0.01 m is below numerics.dx"),
+    ({"spacing": 0.05}, "blocks[0] (float).spacing: 0.05 m is larger than dx"),
+    ({"center": [0.3, 0.04]}, "blocks[0] (float): wall 'tank' (segment [0.0, 0.0] -> [1.0, 0.0]) "
+                              "cuts into the block"),
+    ({"center": [0.3, -0.2]}, "blocks[0] (float).center: [0.3, -0.2] lies inside a solid "
+                              "(behind wall 'tank')"),
+    ({"center": [0.3, 0.06]}, "blocks[0] (float).offset: a probe of face 'bottom'"),
+    ({"center": [0.75, 0.1]}, "blocks[1] (bed): overlaps blocks[0] (float)"),
+    ({"angle": 400}, "blocks[0].angle: 400 is out of range (allowed: <= 360)"),
+    ({"dry_faces": ["under"]}, "blocks[0].dry_faces[0]: 'under' is not allowed (allowed: "
+                               "'bottom', 'right', 'top', 'left')"),
+    ({"colour": "red"}, "blocks[0]: unknown field 'colour'"),
+    ({"name": "bed"}, "blocks[1].name: 'bed' is used twice"),
+])
+def test_bad_blocks_name_the_field(change, expected):
+    block = {**FLOAT, **change}
+    found = messages(tank(block, ON_BED))
+    assert any(m.startswith(expected) for m in found), found
+    assert all("allowed" in m or "twice" in m for m in found if m.startswith("blocks")), found
+
+
+def test_block_outside_the_domain_is_an_error():
+    doc = tank({**FLOAT, "center": [0.3, 0.55]})
+    doc["domain"] = {"x_min": -0.1, "x_max": 1.1, "z_min": -0.1, "z_max": 0.58}
+    found = messages(doc)
+    assert any(m.startswith("blocks[0] (float).center: corner [0.4, 0.6] lies outside the "
+                            "domain") for m in found), found
+
+
+def test_missing_block_field_is_named():
+    block = {k: v for k, v in FLOAT.items() if k != "height"}
+    assert "blocks[0]: missing required field 'height'" in messages(tank(block))
+
+
+def test_probe_inside_a_block_is_an_error():
+    doc = tank(FLOAT)
+    doc["probes"] = [{"name": "in", "x": 0.3, "z": 0.2}]
+    assert any("lies inside a solid (behind block 'float')" in m for m in messages(doc))
+
+
+def test_thin_block_warns():
+    scene = scene_from_dict(tank({**FLOAT, "height": 0.03}), warn=False)
+    assert any("below the kernel support 2h" in w for w in scene.warnings)
+
+
+# --- geometry: lattice and wall particles -----------------------------------------------------
+def test_lattice_leaves_blocks_empty():
+    scene = scene_from_dict(tank(FLOAT, ON_BED), warn=False)
+    p = scene.fluid_particles()
+    clearance = scene.numerics.wall_clearance * DX
+    assert not scene.in_blocks(p.x, p.z, clearance * (1 - 1e-6)).any()
+    # the rows next to the faces are kept (dx/2 off the face, as at walls)
+    assert np.isclose(p.z[(p.x > 0.21) & (p.x < 0.39) & (p.z < 0.15)].max(), 0.15 - 0.5 * DX)
+
+
+def test_closed_wall_has_fans_at_every_corner_and_no_duplicate():
+    scene = scene_from_dict(tank(FLOAT), warn=False)
+    wall = scene.blocks[0].wall()
+    parts = closed_wall(wall.array(), 0.5 * DX, wall.fluid_side)
+    xz = np.round(np.c_[parts.x, parts.z], 12)
+    fans = parts.ghost_weight == 0.0
+    corners = {tuple(c) for c in np.round(scene.blocks[0].corners(), 12)}
+    assert {tuple(c) for c in xz[fans]} == corners
+    straight = xz[~fans]
+    assert len({tuple(c) for c in straight}) == len(straight)  # the loop's start not twice
+    # normals point out of the block: one step along them leaves it
+    out = np.c_[parts.x + 1e-3 * parts.normal_x, parts.z + 1e-3 * parts.normal_z]
+    assert not scene.blocks[0].contains(out[:, 0], out[:, 1]).any()
+
+
+def test_armour_blocks_lie_on_the_mound():
+    scene = composite_breakwater(0.326, 0.12, 1.3, 0.02, end_time=2.0, warn=False,
+                                 armour={"n_slope": 3, "n_berm": 1})
+    assert [b.name for b in scene.blocks] == ["slope0", "slope1", "slope2", "berm0"]
+    for block in scene.blocks:  # the bottom face lies on the mound, the other faces are wet
+        face = block.probe_layout()[4]
+        wetted = np.array(block.wetted)
+        assert not wetted[face == 0].any() and wetted[face != 0].all()
+    assert armour_blocks(n_slope=0, n_berm=0) == []
+
+
+# --- the force record ---------------------------------------------------------------------------
+def test_hydrostatic_force_of_blocks_is_exact():
+    rotated = {**FLOAT, "name": "tilted", "center": [0.5, 0.22], "angle": 30.0}
+    scene = scene_from_dict(tank(rotated, ON_BED), warn=False)
+    tilted, bed = scene.blocks
+    assert tilted.hydrostatic_force(LEVEL, RHO, G) == pytest.approx([0.0, buoyancy(FLOAT)],
+                                                                     abs=1e-9)
+    assert bed.hydrostatic_force(LEVEL, RHO, G) == pytest.approx([0.0, -column_weight(ON_BED)])
+
+
+def test_block_force_of_the_initial_hydrostatic_field():
+    """The measurement chain (face probes, contact, carried face pressure, force matrix) on
+    the initial particles, whose pressure is exactly hydrostatic at every particle: the
+    carried pressure p_b + rho_b g (z_b - z_face) equals rho0 g (d - z_face) up to
+    (rho_b - rho0) g |z_b - z_face| (rho_b / rho0 - 1 < 3e-4 here, |z_b - z_face| < 2h + dx), so
+    the force is within 0.1 % of the exact one; 0.5 % allows the stretched top rows
+    (flume.build.fit_depth). Plain interpolation at the probes would be off by the
+    centroid of the one-sided kernel, as the second half shows."""
+    rotated = {**FLOAT, "name": "tilted", "center": [0.55, 0.28], "width": 0.15,
+               "height": 0.08, "angle": 30.0}
+    scene = scene_from_dict(tank(FLOAT, ON_BED, rotated), warn=False)
+    solver, _ = build_solver(scene)
+    probes = Probes(scene, solver)
+    fx, fz = probes.block_forces(solver)
+    expected = [buoyancy(FLOAT), -column_weight(ON_BED), RHO * G * 0.15 * 0.08]
+    assert fz == pytest.approx(expected, rel=5e-3)
+    assert np.all(np.abs(fx) < 5e-3 * np.abs(fz))
+    # plain interpolation at the probes, for comparison: the top face reads low, the
+    # bottom face high, by rho0 g times the one-sided kernel's centroid offset
+    plain, _ = interpolate(solver, probes.block_probe_x, probes.block_probe_z)
+    carried = face_pressure(solver, probes.block_probe_x, probes.block_probe_z,
+                            probes.block_face_z)
+    s = probes.block_slices[0]
+    face = scene.blocks[0].probe_layout()[4]
+    hydro = RHO * G * (LEVEL - probes.block_face_z[s])
+    top, bottom = face == 2, face == 0
+    assert np.allclose(carried[s], hydro, rtol=2e-3)
+    assert np.all(plain[s][top] < hydro[top] - RHO * G * 0.5 * DX)
+    assert np.all(plain[s][bottom] > hydro[bottom] + RHO * G * 0.5 * DX)
+
+
+def test_recorder_state_keeps_blocks():
+    coords = {"block_x": [0.3], "block_z": [0.2], "block_width": [0.2], "block_height": [0.1],
+              "block_angle": [0.0]}
+    rec = SeriesRecorder(1000.0, blocks=["b"], block_coords=coords,
+                         block_hydrostatic_force=[[0.0, 196.2]],
+                         series=["block_force_x", "block_force_z"])
+    rec.append(0.0, {"block_force_x": [1.0], "block_force_z": [195.0]})
+    back = SeriesRecorder.from_state(rec.state())
+    ds = back.to_dataset()
+    assert ds.block_force_z.dims == ("block", "time")
+    assert ds.block_force_z.attrs["units"] == "N m-1" and "long_name" in ds.block_force_z.attrs
+    assert float(ds.block_hydrostatic_force_z[0]) == 196.2
+    assert float(ds.block_x[0]) == 0.3 and list(ds.block.values) == ["b"]
+
+
+# --- still water in a tank, simulated ------------------------------------------------------------
+STILL_WATER_XFAIL = (
+    "measured at dx = 0.025 m, 1 s after a 0.5 s settle (means over t > 0.2 s): with the "
+    "default 'consistent' walls the still water does not stay still round a block (speeds "
+    "up to 0.5-0.9 m/s; buoyancy -66 %, the bed block's load -33 %): at a 90-degree convex "
+    "corner under water the particles diagonal to it miss the block's quadrant of their kernel "
+    "and no wall term replaces it (the corner fan has no ghost weight), they are drawn into "
+    "the corner at ~20 m/s^2 at t = 0, while the faces' ghost half-planes over-push the "
+    "particles just beside the corner; the flow this pumps never settles. With 'monaghan_kos' "
+    "walls the water stays still but the 2h repulsive layer carries part of the load that "
+    "the pressure should (buoyancy -22 %, the bed block -13 %; the left tank wall -12 %); "
+    "needs a corner-aware ghost term in sph/equations.py")
+
+
+@pytest.mark.xfail(strict=True, reason=STILL_WATER_XFAIL)
+@pytest.mark.parametrize("wall_model", ["consistent", "monaghan_kos"])
+def test_still_water_block_forces_are_hydrostatic(tmp_path, wall_model):
+    """Means after settling: the submerged block's Fz = rho0 g A within 5 % (its top and
+    bottom see the same free-surface pressure offset of WCSPH, which cancels in the
+    difference), |Fx| < 2 % of Fz; the bed block's Fz = -rho0 g (d - z_top) W within
+    dx / (d - z_top) = 8 % (the offset, about one particle layer of head rho0 g dx at this
+    resolution, does not cancel there)."""
+    doc = tank(FLOAT, ON_BED, wall_model=wall_model)
+    path = tmp_path / "tank.yaml"
+    write_scene(scene_from_dict(doc, warn=False), path)
+    job = FlumeRun(path, tmp_path / "forces.nc", progress=False)
+    job.settle()
+    job.run()
+    ds = xr.open_dataset(tmp_path / "forces.nc", decode_timedelta=False)
+    late = ds.time.values > 0.2
+    fx = ds.block_force_x.values[:, late].mean(axis=1)
+    fz = ds.block_force_z.values[:, late].mean(axis=1)
+    top = ON_BED["center"][1] + 0.5 * ON_BED["height"]
+    assert abs(fz[0] - buoyancy(FLOAT)) < 0.05 * buoyancy(FLOAT)
+    assert abs(fx[0]) < 0.02 * buoyancy(FLOAT)
+    assert abs(fz[1] + column_weight(ON_BED)) < DX / (LEVEL - top) * column_weight(ON_BED)
+    assert abs(fx[1]) < 0.02 * column_weight(ON_BED)
