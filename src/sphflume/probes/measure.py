@@ -15,8 +15,9 @@
   the face point's, p_face = sum_b V_b W_b [p_b + rho_b g (z_b - z_face)] / sum_b V_b W_b with
   W_b centred on the probe (:func:`face_pressure`; the wall pressure of Adami, Hu & Adams 2012,
   eq. 27, for a wall at rest). Plain interpolation would be biased on a horizontal face: the
-  kernel there sees water on one side only, whose centroid lies away from the face, and in
-  still water that alone adds about rho0 g dx/3 on each of the top and bottom faces. The
+  kernel there sees water on one side only, whose centroid lies away from the face: in the
+  initial still water at offset dx = 0.025 m it reads 286 Pa (1.2 dx of head) low on a top
+  face and as much high on a bottom face, +58 % on a 0.1 m high block's buoyancy. The
   force is F = sum over wetted probes of p_face (-n) ds (x and z, N per metre of width);
   probes on faces in contact with another solid do not count (Block.force_matrix).
 """
