@@ -9,6 +9,7 @@ Typical use (solver side)::
         wall.array(), wall.fluid_normals(), wall.fluid_side
     paddle = scene.make_paddle()             # PistonPaddle or None; paddle face: scene.paddle.face(d)
     scene.gauges, scene.probes, scene.force_panels, scene.shepard_mask(x, z)
+    scene.blocks                             # fixed blocks: .wall(), .probe_layout(), .wetted
 
 docs/scene.md describes every field.
 """
@@ -17,13 +18,13 @@ from sphflume.scene.loader import (
     scene_to_dict, write_scene,
 )
 from sphflume.scene.model import (
-    Box, FluidFill, FluidRectangle, ForcePanel, Gauge, Numerics, OpenBox, Paddle, Physics,
+    Block, Box, FluidFill, FluidRectangle, ForcePanel, Gauge, Numerics, OpenBox, Paddle, Physics,
     Probe, Run, Scene, SnapshotWindow, Wall, Wave,
 )
 
 __all__ = [
     "SceneError", "SceneWarning", "dump_scene", "load_scene", "scene_from_dict", "scene_schema",
-    "scene_to_dict", "write_scene", "Box", "FluidFill", "FluidRectangle", "ForcePanel", "Gauge",
+    "scene_to_dict", "write_scene", "Block", "Box", "FluidFill", "FluidRectangle", "ForcePanel", "Gauge",
     "Numerics", "OpenBox", "Paddle", "Physics", "Probe", "Run", "Scene", "SnapshotWindow", "Wall",
     "Wave",
 ]
