@@ -439,9 +439,10 @@ def write_case_outputs(result: CaseAnalysis, outdir) -> dict[str, Path]:
 def case_inputs_from_config(config: dict, case_id: str) -> dict:
     """Keyword arguments of :func:`analyse_case` for ``case_id`` of a study config.
 
-    The config is validated (defaults filled) against workflow/schemas/config.schema.yaml when
-    that file is found beside the package source; otherwise missing keys take the schema's
-    defaults as written in :mod:`sphflume.scene.breakwater` (paper geometry, T = 1.3 s).
+    No validation here: pass a config checked by :func:`sphflume.study.load_config` (or
+    ``validate_config``), which fills the schema's defaults (``sphflume analyse`` does). Keys
+    still missing fall back to the paper's geometry and T = 1.3 s
+    (:data:`sphflume.scene.breakwater.PAPER_GEOMETRY`) and the schema's analysis defaults.
     """
     from sphflume.scene.breakwater import PAPER_GEOMETRY
     from sphflume.study import cases_from_config
