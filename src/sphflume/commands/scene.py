@@ -22,7 +22,8 @@ def register(sub) -> None:
     b.add_argument("--dx", type=float, default=None,
                    help="particle spacing, m (default: config resolution.dx)")
     b.add_argument("--end-time", type=float, default=None,
-                   help="simulated time, s (default: config resolution.end_time or 40)")
+                   help="simulated time, s (default: config resolution.end_time, its schema "
+                        "default 20 when the config has none; 40 without --config)")
     b.add_argument("--config", default=None,
                    help="study config YAML whose geometry/waves/resolution keys are used")
     b.add_argument("--no-absorption", action="store_true", help="turn active absorption off")
@@ -75,7 +76,6 @@ def _summary(scene, path) -> None:
 
 
 def _breakwater(args) -> int:
-    import copy
 
     from sphflume.commands import input_error
     from sphflume.scene import SceneError
@@ -86,8 +86,9 @@ def _breakwater(args) -> int:
     config = {}
     if args.config:
         try:
-            config = read_config(args.config)
-            validate_config(copy.deepcopy(config), source=args.config)  # the file as a study
+            # the file as a study: the schema's defaults fill what it leaves out, so the scene
+            # is the one the workflow would write for the same config
+            config = validate_config(read_config(args.config), source=args.config)
         except ConfigError as exc:
             return input_error(prog, exc)
     if args.T is not None:
