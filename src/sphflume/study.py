@@ -134,8 +134,8 @@ def _cross_checks(config: dict, errors: list[str]) -> None:
     if len(set(conv["dx"])) != len(conv["dx"]):
         errors.append(f"convergence.dx: {short_repr(conv['dx'])} repeats a value (allowed: "
                       "distinct spacings)")
-    conv_end = conv.get("end_time", end_time)
-    if end > conv_end:
+    conv_end = conv.get("end_time")
+    if conv_end is not None and end > conv_end:
         errors.append(f"convergence.end_time: {conv_end:g} s ends before analysis.window "
                       f"{window} (allowed: end_time >= {end:g} s)")
 
