@@ -13,7 +13,6 @@ import resource
 import time
 
 import numba
-import numpy as np
 
 from sphflume.validation.tanks import still_tank
 

@@ -8,7 +8,7 @@ import warnings
 import pytest
 import yaml
 
-from sphflume.scene import SceneError, SceneWarning, load_scene, scene_from_dict
+from sphflume.scene import SceneError, SceneWarning, scene_from_dict
 from sphflume.study import ConfigError, load_config, validate_config
 
 

@@ -1,7 +1,6 @@
 """Blocks (porous armour as fixed rectangular solids, Didier et al. 2012b): scene fields, loader
 checks, wall particles, fluid lattice, the force record and the still-water checks."""
 import copy
-import math
 
 import numpy as np
 import pytest

@@ -6,9 +6,7 @@ import re
 import subprocess
 import sys
 
-import numpy as np
 import pytest
-import xarray as xr
 
 from sphflume.flume.build import build_solver
 from sphflume.io import read_series

@@ -5,7 +5,7 @@ import xarray as xr
 
 from sphflume.cli import main
 from sphflume.flume.run import FlumeRun
-from sphflume.scene import load_scene, write_scene
+from sphflume.scene import write_scene
 from sphflume.scene.breakwater import composite_breakwater
 
 

@@ -17,16 +17,14 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from sphflume.flume.run import FlumeRun
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import clean_window, coupling_flume, harmonic_amplitudes
+from sphflume.validation.waves import clean_window, coupling_flume, harmonic_amplitudes, run_flume
 
 DEPTH = 0.326
 PERIODS = np.array([1.3, 1.3 * 2.0 / 3.0])  # common period 2.6 s
@@ -75,13 +73,7 @@ def main(argv=None) -> int:
     print(f"flume {length:.3f} m, dx = {args.dx:g} m, window {t0:.3f}-{t1:.3f} s "
           f"(end-wall reflection back at x_c at {t_refl:.3f} s), ramp {ramp:g} s", flush=True)
 
-    job = FlumeRun(scene_path, out / "forces.nc", threads=args.threads, progress=True,
-                   log=lambda m: print(m, file=sys.stderr, flush=True))
-    print(f"{job.solver.n} fluid particles", flush=True)
-    start = time.perf_counter()
-    job.settle()
-    result = job.run()
-    wall = time.perf_counter() - start
+    job, result, wall = run_flume(scene_path, out / "forces.nc", args.threads)
 
     ds = xr.open_dataset(result.forces_path, decode_timedelta=False)
     t = ds.time.values

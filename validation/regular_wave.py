@@ -21,17 +21,14 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from sphflume.flume.run import FlumeRun
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import clean_window, harmonic_amplitudes, harmonic_flume
+from sphflume.validation.waves import clean_window, harmonic_amplitudes, harmonic_flume, run_flume
 from sphflume.waves.dispersion import wavenumber
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.06, 1.3
@@ -71,14 +68,9 @@ def main(argv=None) -> int:
                            ramp_time=ramp, margin_time=0.5 * ramp + PERIOD,
                            physics=physics or None, warn=False)
     path = write_scene(scene, out / "scene.yaml")
-    job = FlumeRun(path, out / "forces.nc", threads=args.threads, progress=True,
-                   log=lambda m: print(m, file=sys.stderr, flush=True))
-    print(f"dx = {args.dx:g} m, {job.solver.n} fluid particles, window {t0:.2f}-{t1:.2f} s, "
-          f"physics {physics or 'scene defaults'}", flush=True)
-    start = time.perf_counter()
-    job.settle()
-    result = job.run()
-    wall = time.perf_counter() - start
+    print(f"dx = {args.dx:g} m, window {t0:.2f}-{t1:.2f} s, physics "
+          f"{physics or 'scene defaults'}", flush=True)
+    job, result, wall = run_flume(path, out / "forces.nc", args.threads)
     ds = xr.open_dataset(result.forces_path, decode_timedelta=False)
     t = ds.time.values
     inside = (t >= t0) & (t < t1)

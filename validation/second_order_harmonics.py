@@ -22,18 +22,16 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from sphflume.flume.run import FlumeRun
 from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.validation.waves import (bound_and_free, clean_window, harmonic_amplitudes,
                                        harmonic_flume, modulation,
-                                       second_harmonic_wavenumbers)
+                                       run_flume, second_harmonic_wavenumbers)
 from sphflume.waves.linear import group_velocity, piston_transfer_kh
 from sphflume.waves.second_order import (madsen_second_order_amplitude,
                                          stokes_second_harmonic_amplitude)
@@ -57,14 +55,10 @@ def run_order(order, dx, t_end, threads, out):
     scene = harmonic_flume(HEIGHT, PERIOD, DEPTH, dx, order, GAUGES.tolist(), t_end,
                            ramp_time=RAMP, warn=False)
     path = write_scene(scene, out / f"scene_order{order}.yaml")
-    job = FlumeRun(path, out / f"forces_order{order}.nc", threads=threads, progress=True,
-                   log=lambda m: print(m, file=sys.stderr, flush=True))
-    print(f"order {order}: flume {scene.walls[0].vertices[1][0]:.3f} m, {job.solver.n} fluid "
-          f"particles", flush=True)
-    start = time.perf_counter()
-    job.settle()
-    result = job.run()
-    return result, time.perf_counter() - start, scene
+    _, result, wall = run_flume(path, out / f"forces_order{order}.nc", threads,
+                                label=f"order {order}: flume "
+                                      f"{scene.walls[0].vertices[1][0]:.3f} m, ")
+    return result, wall, scene
 
 
 def main(argv=None) -> int:

@@ -6,7 +6,6 @@ uplift_moment (the last two null when --B is not given). Formulas: sphflume.anal
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys

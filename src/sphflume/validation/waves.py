@@ -16,6 +16,8 @@ Z = a exp(i phi); along a flume, a wave travelling +x has Z(x) = A exp(-i k x).
 from __future__ import annotations
 
 import math
+import sys
+import time
 
 import numpy as np
 
@@ -23,7 +25,7 @@ from sphflume.scene.breakwater import flat_flume
 from sphflume.waves.dispersion import wavenumber
 from sphflume.waves.linear import group_velocity
 
-__all__ = ["harmonic_amplitudes", "bound_and_free", "modulation", "clean_window",
+__all__ = ["run_flume", "harmonic_amplitudes", "bound_and_free", "modulation", "clean_window",
            "coupling_flume", "harmonic_flume", "second_harmonic_wavenumbers"]
 
 
@@ -125,3 +127,17 @@ def second_harmonic_wavenumbers(period: float, depth: float, g: float = 9.81):
     """(2k, k_2): the bound second harmonic's wavenumber (twice the primary's) and the free
     one's, from linear dispersion at the period T/2 (rad/m)."""
     return 2.0 * float(wavenumber(period, depth, g)), float(wavenumber(0.5 * period, depth, g))
+
+
+def run_flume(scene_path, forces_path, threads=None, label: str = ""):
+    """Run a scene file as ``sphflume run`` does (settle, then run), progress on stderr; prints
+    the fluid particle count after ``label``. Returns (job, result, wall seconds of settle+run)."""
+    from sphflume.flume.run import FlumeRun
+
+    job = FlumeRun(scene_path, forces_path, threads=threads, progress=True,
+                   log=lambda m: print(m, file=sys.stderr, flush=True))
+    print(f"{label}{job.solver.n} fluid particles", flush=True)
+    start = time.perf_counter()
+    job.settle()
+    result = job.run()
+    return job, result, time.perf_counter() - start
