@@ -166,9 +166,14 @@ def test_mean_level_change_against_the_first_reading():
     eta = np.vstack([0.001 + wave + 0.002 * (t > 1.0),      # offshore, raised 2 mm
                      -0.003 + wave - 0.0005 * (t > 1.0),    # offshore, lowered 0.5 mm
                      wave + 0.010 * (t > 1.0)])             # on the structure: set-up 10 mm
-    ds = xr.Dataset({"gauge_elevation": (("gauge", "time"), eta)},
+    # 4 m of surface losing 0.004 m^2 of water from t = 1 s on: the level drops 1 mm
+    volume = 1.3 - 0.004 * (t > 1.0) + 0.01 * wave
+    ds = xr.Dataset({"gauge_elevation": (("gauge", "time"), eta),
+                     "fluid_volume": (("time",), volume)},
                     coords={"time": t, "gauge": ["g_1L", "ref_1", "wall"],
-                            "gauge_x": ("gauge", [2.0, 3.0, 4.0])})
+                            "gauge_x": ("gauge", [2.0, 3.0, 4.0])},
+                    attrs={"still_water_surface_length_m": 4.0})
     out = _mean_levels(ds, (3.0, 9.5), T, toe_x=3.62)
     assert out["change_m"] == pytest.approx([0.002, -0.0005, 0.010], abs=2e-5)
     assert out["max_abs_offshore_m"] == pytest.approx(0.002, abs=2e-5)
+    assert out["volume_change_m"] == pytest.approx(-0.001, abs=1e-6)

@@ -53,6 +53,17 @@ def test_still_water_gauges_do_not_move(still_run):
     assert np.all(eta.std(axis=1) < 0.002)
 
 
+def test_still_water_volume_gives_the_mean_level(still_run):
+    """fluid_volume (sum m/rho) over the still-water surface: a level that stays within 1 mm
+    (issue #9), and a surface as long as the water between the paddle and the wall."""
+    ds = still_run
+    length = ds.attrs["still_water_surface_length_m"]
+    assert 4.2 < length < 4.5  # paddle at x = 0 to the wall face at 4.363 m, in steps of dx
+    volume = ds.fluid_volume.values
+    assert ds.fluid_volume.attrs["units"] == "m2"
+    assert np.all(np.abs(volume - volume[0]) / length < 1e-3)
+
+
 def test_still_water_gauges_guard(still_run):
     # a guard against gross errors (e.g. a drifting paddle), not the 2 mm target above
     eta = still_run.gauge_elevation.values[:, still_run.time.values > 0.3]

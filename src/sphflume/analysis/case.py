@@ -25,8 +25,8 @@ What :func:`analyse_case` computes (DESIGN section 5):
   ``reflection_prefix`` (default ``"ref"``, which the breakwater builder's ``ref_1..3`` gauges
   match), :func:`sphflume.waves.reflection.separate` over the whole periods of the analysis
   window, at the still-water depth d (the gauges stand on the flat bed before the mound).
-* **Mean water level**: per gauge, the mean elevation over the window's whole periods minus
-  the gauge's first reading, and the largest change offshore of the toe (``mean_level``).
+* **Mean water level** (``mean_level``): the flume-wide change from the fluid volume, and per
+  gauge the mean elevation over the window's whole periods minus its first reading.
 * **Run cost** from the file's attributes: dx, particle counts, steps, threads, wall time,
   ns per interaction, code version, physics hash.
 
@@ -240,22 +240,33 @@ def _reflection(ds, window, period: float, depth: float, prefix: str, toe_x: flo
 
 
 def _mean_levels(ds, window, period: float, toe_x: float | None) -> dict:
-    """Mean water level change per gauge: the mean elevation over the whole periods of the
-    window minus the gauge's first reading (the still level as the gauge method sees it, so its
-    bias cancels), m; and the largest |change| over the gauges offshore of the toe (x < toe_x),
-    where no wave set-up on the structure is expected (issue #9: within 1 mm)."""
-    out = {"gauges": [], "change_m": [], "max_abs_offshore_m": None}
-    if "gauge_elevation" not in ds or "gauge" not in ds.dims:
-        return out
-    names = [str(g) for g in np.atleast_1d(ds["gauge"].values)]
-    xs = np.asarray(ds["gauge_x"].values, dtype=float) if "gauge_x" in ds else None
+    """Mean water level over the whole periods of the window (issue #9: within 1 mm), m.
+
+    - ``volume_change_m``: the change of the fluid volume (``fluid_volume``: sum of m/rho)
+      from t = 0, spread over the still-water surface (``still_water_surface_length_m``):
+      the flume-wide mean level change, which no wave motion changes (water gained or lost by
+      compression, escapes or the paddle's mean position);
+    - per gauge, ``change_m``: the mean elevation minus the gauge's first reading (its bias
+      cancels), and the largest |change| offshore of the toe (x < toe_x). In front of a
+      reflecting wall the local mean level has a second-order pattern of half a wavelength
+      (partly standing waves), so a gauge's change is not a conservation check.
+    """
+    out = {"volume_change_m": None, "gauges": [], "change_m": [], "max_abs_offshore_m": None}
     t = np.asarray(ds["time"].values, dtype=float)
-    eta = np.asarray(ds["gauge_elevation"].transpose("gauge", "time").values, dtype=float)
     start = max(window[0], t[0])
     n_periods = int(math.floor((min(window[1], t[-1]) - start) / period + 1e-9))
     if n_periods < 1:
         return out
     sel = (t >= start) & (t < start + n_periods * period - 1e-9)  # whole periods, half-open
+    length = ds.attrs.get("still_water_surface_length_m")
+    if "fluid_volume" in ds and isinstance(length, (int, float, np.floating)) and length > 0:
+        volume = np.asarray(ds["fluid_volume"].values, dtype=float)
+        out["volume_change_m"] = float((volume[sel].mean() - volume[0]) / float(length))
+    if "gauge_elevation" not in ds or "gauge" not in ds.dims:
+        return out
+    names = [str(g) for g in np.atleast_1d(ds["gauge"].values)]
+    xs = np.asarray(ds["gauge_x"].values, dtype=float) if "gauge_x" in ds else None
+    eta = np.asarray(ds["gauge_elevation"].transpose("gauge", "time").values, dtype=float)
     change = np.nanmean(eta[:, sel], axis=1) - eta[:, 0]
     offshore = [abs(float(c)) for c, x in zip(change, xs if xs is not None else [None] * len(
         names)) if x is not None and (toe_x is None or x < toe_x) and np.isfinite(c)]

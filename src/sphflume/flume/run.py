@@ -115,6 +115,11 @@ class FlumeRun:
                                           vtk_directory=self._vtk_dir()) if times.size else None
         self.eta_paddle = 0.0
         self.paddle_datum = 0.0
+        # length of the still-water surface (m): the top particle row of the initial lattice,
+        # one dx per particle; a change of fluid_volume over it is a mean water level change
+        dx = self.scene.numerics.dx
+        top_row = self.solver.z[: self.solver.n] > self.scene.water_level - dx
+        self.surface_length = float(np.count_nonzero(top_row) * dx)
         self.pair_samples = []
         self.wall_seconds_before = 0.0
         self.progress = Progress(run.end_time) if progress else None
@@ -126,7 +131,7 @@ class FlumeRun:
         return self.output.with_name(self.output.stem + "_vtk")
 
     def _series_names(self):
-        names = ["escaped_particles"]
+        names = ["escaped_particles", "fluid_volume"]
         if self.probes.panel_names:
             names.append("wall_force")
         if self.probes.probe_x.size:
@@ -155,7 +160,9 @@ class FlumeRun:
     # ------------------------------------------------------------------ records
     def _record(self):
         s = self.solver
-        values = {"escaped_particles": s.escaped_total}
+        n = s.n_active
+        values = {"escaped_particles": s.escaped_total,
+                  "fluid_volume": float(np.sum(s.mass[:n] / s.rho[:n]))}
         if self.probes.probe_x.size:
             p, dry = self.probes.pressures(s)
             values["probe_pressure"] = p
@@ -292,6 +299,7 @@ class FlumeRun:
             "sphflume_version": __version__, "git_revision": git_revision(),
             "physics_hash": physics_hash(), "still_water_level_m": sc.water_level,
             "escaped_total": s.escaped_total, "complete": True,
+            "still_water_surface_length_m": self.surface_length,
             "paddle_gauge_datum_m": self.paddle_datum,
         }
         if sc.paddle is not None:

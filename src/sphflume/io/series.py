@@ -98,6 +98,9 @@ CONTRACT_SERIES: dict[str, SeriesSpec] = {s.name: s for s in (
     SeriesSpec("paddle_position", None, "m",
                "horizontal position of the piston paddle relative to its rest position"),
     SeriesSpec("paddle_velocity", None, "m s-1", "horizontal velocity of the piston paddle"),
+    SeriesSpec("fluid_volume", None, "m2",
+               "volume of the fluid per metre of width: sum of mass / density over the fluid "
+               "particles in the interactions (escaped ones excluded)"),
     SeriesSpec("escaped_particles", None, "1",
                "number of fluid particles removed so far (left the domain or non-finite), "
                "cumulative", dtype="int64", store_dtype="int64"),
