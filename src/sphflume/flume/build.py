@@ -40,9 +40,10 @@ def solver_params(scene, max_escaped: int | None = None) -> SolverParams:
     return SolverParams(**kwargs)
 
 
-def scene_walls(scene) -> WallParticles:
-    """Wall particles of every fixed wall (group 0) and of the paddle face (PADDLE_GROUP)."""
-    spacing = WALL_SPACING_RATIO * scene.numerics.dx
+def scene_walls(scene, dx: float | None = None) -> WallParticles:
+    """Wall particles of every fixed wall (group 0) and of the paddle face (PADDLE_GROUP),
+    spaced for particle spacing ``dx`` (default numerics.dx; the refinement passes its fine dx)."""
+    spacing = WALL_SPACING_RATIO * (scene.numerics.dx if dx is None else dx)
     parts = [polyline_wall(w.array(), spacing, w.fluid_side, group=0) for w in scene.walls]
     if scene.paddle is not None:
         face = scene.paddle.face()  # [[x0, z_min], [x0, z_max]], fluid on +x

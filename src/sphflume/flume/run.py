@@ -108,8 +108,15 @@ class FlumeRun:
             probe_panel=self.probes.probe_panel, probe_name=self.probes.probe_name,
             gauges=[g.name for g in self.scene.gauges], gauge_x=self.probes.gauge_x,
             series=self._series_names())
+        # refinement (docs/refinement.md): k daughters per particle at the split time; the
+        # snapshot particle dimension has room for them (mother i before: i k, daughter a: i k + a)
+        self.refinement = self.scene.refinement
+        self._k = 1 if self.refinement is None else self.refinement.daughters
+        self.refined = False
+        self.refine_info = {}
+        self.snapshot_ids = np.arange(self.solver.n, dtype=np.int64) * self._k
         times = run.all_snapshot_times()
-        self.snapshots = SnapshotRecorder(times, self.solver.n,
+        self.snapshots = SnapshotRecorder(times, self.solver.n * self._k,
                                           vtk_directory=self._vtk_dir()) if times.size else None
         self.eta_paddle = 0.0
         self.paddle_datum = 0.0
@@ -151,7 +158,7 @@ class FlumeRun:
     # ------------------------------------------------------------------ records
     def _record(self):
         s = self.solver
-        values = {"escaped_particles": s.escaped_total}
+        values = {"escaped_particles": s.escaped_total + self.refine_info.get("dropped", 0)}
         if self.probes.probe_x.size:
             p, dry = self.probes.pressures(s)
             values["probe_pressure"] = p
@@ -169,7 +176,7 @@ class FlumeRun:
         s = self.solver
         st = s.fluid_state()
         self.snapshots.capture(s.time, x=st["x"], z=st["z"], u=st["u"], w=st["w"], p=st["p"],
-                               rho=st["rho"], particle_id=np.arange(s.n), active=st["active"])
+                               rho=st["rho"], particle_id=self.snapshot_ids, active=st["active"])
 
     # ------------------------------------------------------------------ checkpoints
     def _checkpoint_arrays(self):
@@ -179,6 +186,8 @@ class FlumeRun:
         if self.snapshots is not None:
             arrays.update(self.snapshots.state())
         arrays["run.pair_samples"] = np.asarray(self.pair_samples, dtype=np.int64)
+        if self.refined:
+            arrays["run.snapshot_ids"] = self.snapshot_ids.copy()
         return arrays
 
     def save_checkpoint(self):
@@ -188,6 +197,8 @@ class FlumeRun:
                 "wall_seconds": self.wall_seconds_before + s.stats.compute_seconds,
                 "paddle": self.paddle.to_dict() if self.paddle is not None else None,
                 "eta_paddle": self.eta_paddle, "paddle_datum": self.paddle_datum, "scene": str(self.scene_path)}
+        if self.refined:
+            meta["refinement"] = self.refine_info
         self.checkpoint_dir.mkdir(parents=True, exist_ok=True)
         save_checkpoint(self.checkpoint_dir / "checkpoint.npz", self._checkpoint_arrays(), meta)
 
@@ -199,6 +210,8 @@ class FlumeRun:
         if found is None:
             return False
         path, arrays, meta = found
+        if "refinement" in meta:  # a checkpoint after the split: go on at the fine spacing
+            self._restore_fine(arrays, meta["refinement"])
         s = self.solver
         for k in _STATE_ARRAYS:
             getattr(s, k)[:] = arrays[f"solver.{k}"]
@@ -247,12 +260,15 @@ class FlumeRun:
             t_old = s.time
             if s.time + s.dt > end:
                 s.dt = end - s.time
+            split_due = self._split_due(s)
             s.step()
             if self.paddle is not None:
                 self.paddle.update(t_old, s.time - t_old, self.eta_paddle)
             if s.step_count % _PAIR_SAMPLE_EVERY == 1:
                 self.pair_samples.append(s.neighbour_pairs())
             self._record_due()
+            if split_due and s.time >= self.refinement.split_time - 1e-12:
+                s = self.split()
             if s.time >= next_checkpoint - 1e-12:
                 self.save_checkpoint()
                 next_checkpoint += interval
@@ -263,6 +279,78 @@ class FlumeRun:
         if self.progress:
             self.progress.update(s, force=True)
         return self.finish()
+
+    # ------------------------------------------------------------------ refinement
+    def _split_due(self, s) -> bool:
+        """True when the coming step reaches the split time (its dt is cut to land on it)."""
+        if self.refinement is None or self.refined:
+            return False
+        t_split = self.refinement.split_time
+        if s.time + s.dt >= t_split - 1e-12:
+            s.dt = t_split - s.time
+            return True
+        return False
+
+    def split(self):
+        """Split the fluid particles now (docs/refinement.md); returns the fine solver."""
+        from sphflume.flume.refine import split_solver
+
+        old = self.solver
+        x_gauge = None
+        if self.paddle is not None:  # the absorption gauge, before and after, at the same x
+            x_gauge = self.paddle.position + 2.0 * self.scene.numerics.dx
+            before = float(self.probes.gauge_elevation(old, x=[x_gauge])[0])
+        motions = {PADDLE_GROUP: self._paddle_motion} if self.paddle is not None else {}
+        disp = self.paddle.displacement if self.paddle is not None else 0.0
+        fine, info = split_solver(self.scene, old, motions, paddle_displacement=disp)
+        k = self._k
+        self.snapshot_ids = info.pop("mother") * k + info.pop("daughter")
+        info.update(time=float(old.time), step=int(old.step_count), dx_coarse=float(old.params.dx),
+                    dx_fine=float(fine.params.dx), n_coarse=int(old.n), n_fine=int(fine.n),
+                    escaped_coarse=int(old.escaped_total), daughters=int(k))
+        # cost counters of the coarse phase (the neighbour samples restart at the fine dx)
+        info["interactions_coarse"] = (2.0 * float(np.mean(self.pair_samples))
+                                       * old.stats.steps if self.pair_samples else 0.0)
+        info["particle_steps_coarse"] = float(old.n) * old.stats.steps
+        info["stat_steps_coarse"] = int(old.stats.steps)
+        self.pair_samples = []
+        if x_gauge is not None:
+            # the SPH surface's offset from the particle volume changes with h: shift the
+            # absorption datum by the jump, so that eta at the paddle is continuous
+            after = float(self.probes.gauge_elevation(fine, x=[x_gauge])[0])
+            info["paddle_datum_shift"] = after - before
+            self.paddle_datum += after - before
+        info["dropped"] = int(info["dropped"])
+        self.refine_info = info
+        self.refined = True
+        self.solver = fine
+        if self.log:
+            self.log(f"split {info['n_coarse'] - info['dropped']} particles into {k} at t = "
+                     f"{fine.time:.6g} s: dx {info['dx_coarse']:g} -> {info['dx_fine']:.6g} m, "
+                     f"{fine.n} fluid and {fine.walls.size} wall particles"
+                     + (f", {info['pushed']} families moved off a wall" if info["pushed"] else "")
+                     + (f", {info['dropped']} escaped particles dropped" if info["dropped"] else ""))
+        return fine
+
+    def _restore_fine(self, arrays, info):
+        """Replace the coarse solver by a fine one sized for a checkpoint taken after the split;
+        :meth:`restore` then overwrites its state with the checkpoint's."""
+        from sphflume.flume.refine import fine_solver
+
+        box = self.scene.domain
+        fluid = {f: arrays[f"solver.{f}"] for f in ("u", "w", "rho", "mass")}
+        # escaped particles may sit outside the box; the state is overwritten right after
+        fluid["x"] = np.clip(arrays["solver.x"], box.x_min, box.x_max)
+        fluid["z"] = np.clip(arrays["solver.z"], box.z_min, box.z_max)
+        motions = {PADDLE_GROUP: self._paddle_motion} if self.paddle is not None else {}
+        coarse = self.solver
+        fine = fine_solver(self.scene, coarse.params, fluid, motions, coarse.threads,
+                           coarse.time)
+        fine.stats = coarse.stats
+        self.solver = fine
+        self.refined = True
+        self.refine_info = dict(info)
+        self.snapshot_ids = np.asarray(arrays["run.snapshot_ids"], dtype=np.int64)
 
     def _record_due(self):
         s = self.solver
@@ -288,10 +376,29 @@ class FlumeRun:
             "escaped_total": s.escaped_total, "complete": True,
             "paddle_gauge_datum_m": self.paddle_datum,
         }
+        if self.refinement is not None:
+            meta.update(self._refinement_metadata())
         if sc.paddle is not None:
             meta.update(wave_height_m=sc.paddle.wave.target_height,
                         wave_period_s=sc.paddle.wave.target_period, depth_m=sc.paddle_depth())
         return meta
+
+    def _refinement_metadata(self) -> dict:
+        """netCDF attributes of the refinement: split time, both resolutions, counts."""
+        ref = self.refinement
+        info = self.refine_info
+        out = {"refinement_split_time_s": ref.split_time, "refinement_daughters": ref.daughters,
+               "refinement_dx_coarse_m": self.scene.numerics.dx,
+               "refinement_dx_fine_m": ref.fine_dx(self.scene.numerics.dx),
+               "refinement_done": self.refined}
+        if self.refined:
+            out.update(refinement_time_s=info["time"], refinement_step=info["step"],
+                       refinement_n_fluid_coarse=info["n_coarse"],
+                       refinement_n_fluid_fine=info["n_fine"],
+                       refinement_families_moved_off_walls=info["pushed"],
+                       refinement_escaped_dropped=info["dropped"],
+                       refinement_paddle_datum_shift_m=info.get("paddle_datum_shift", 0.0))
+        return out
 
     @property
     def failure_path(self) -> Path:
@@ -333,8 +440,14 @@ class FlumeRun:
         wall = self.wall_seconds_before + s.stats.compute_seconds
         mean_pairs = float(np.mean(self.pair_samples)) if self.pair_samples else float(s.neighbour_pairs())
         interactions = 2.0 * mean_pairs * max(s.stats.steps, 1)  # two stages per step
+        particle_steps = s.n * max(s.stats.steps, 1)
+        if self.refined:  # the coarse phase at its own particle count and neighbours
+            info = self.refine_info
+            fine_steps = max(s.stats.steps - info["stat_steps_coarse"], 1)
+            interactions = info["interactions_coarse"] + 2.0 * mean_pairs * fine_steps
+            particle_steps = info["particle_steps_coarse"] + s.n * fine_steps
         ns_inter = 1e9 * wall * s.threads / interactions if interactions else math.nan
-        ns_ps = 1e9 * wall / (s.n * max(s.stats.steps, 1))
+        ns_ps = 1e9 * wall / particle_steps
         meta = self.metadata(wall, ns_inter, ns_ps)
         self.output.parent.mkdir(parents=True, exist_ok=True)
         write_series(self.output, self.recorder.to_dataset(meta))

@@ -62,6 +62,15 @@ def _behind_paddle(height, period, depth, dx, h_factor, g=9.81) -> float:
     return stroke + 4.0 * h_factor * dx
 
 
+def _measurement_dx(dx: float, refinement: dict | None) -> float:
+    """dx, or the fine spacing after the split of ``refinement`` (probes are laid out for it)."""
+    if refinement is None:
+        return dx
+    from sphflume.sph.splitting import fine_spacing
+
+    return fine_spacing(dx, int(refinement.get("daughters", 4)))
+
+
 def breakwater_dimensions(toe_x=3.62, mound_height=0.181, slope=3.0, berm_width=0.2,
                           wall_crest=0.566) -> dict:
     """Derived x positions of the composite breakwater (m): crest of the slope, wall, Shepard."""
@@ -96,6 +105,7 @@ def composite_breakwater(
     numerics: dict | None = None,
     physics: dict | None = None,
     run: dict | None = None,
+    refinement: dict | None = None,
     warn: bool = True,
 ) -> Scene:
     """The paper's composite breakwater for still-water depth ``d`` (m) at the paddle, regular
@@ -108,6 +118,8 @@ def composite_breakwater(
     wall. Force panel ``wall`` on the seaward face from the berm top to the crest, probes
     spaced <= dx, offset dx into the fluid. Probes ``wall_berm`` and ``wall_swl`` dx in front
     of the wall at the berm top + dx and at the still-water level (when below the crest).
+    ``refinement`` (e.g. ``{"split_time": 5.0, "daughters": 4}``) splits the particles during
+    the run; the gauges, probes and panel above are then laid out for the fine spacing.
     """
     dims = breakwater_dimensions(toe_x, mound_height, slope, berm_width, wall_crest)
     x_wall = dims["x_wall"]
@@ -120,6 +132,7 @@ def composite_breakwater(
     g = float(num.get("gravity", 9.81))
     length = float(wavelength(T, d, g))
     x_back = -_behind_paddle(H, T, d, num["dx"], num["h_factor"], g)
+    dm = _measurement_dx(num["dx"], refinement)  # spacing the measurements are laid out for
     x_rear = x_wall + caisson_width
     vertices = [[x_back, 0.0], [toe_x, 0.0], [dims["x_slope_top"], mound_height],
                 [x_wall, mound_height], [x_wall, wall_crest]]
@@ -137,12 +150,12 @@ def composite_breakwater(
     if x_r > 0.5 * length:
         gauges += [{"name": "ref_1", "x": x_r}, {"name": "ref_2", "x": x_r + 0.1 * length},
                    {"name": "ref_3", "x": x13}]
-    gauges += [{"name": "toe", "x": toe_x}, {"name": "wall", "x": x_wall - 2.0 * dx}]
+    gauges += [{"name": "toe", "x": toe_x}, {"name": "wall", "x": x_wall - 2.0 * dm}]
     gauges.sort(key=lambda g_: g_["x"])
 
-    probes = [{"name": "wall_berm", "x": x_wall - dx, "z": mound_height + dx}]
+    probes = [{"name": "wall_berm", "x": x_wall - dm, "z": mound_height + dm}]
     if d < wall_crest:
-        probes.append({"name": "wall_swl", "x": x_wall - dx, "z": d})
+        probes.append({"name": "wall_swl", "x": x_wall - dm, "z": d})
     panel_height = wall_crest - mound_height
     scene = {
         "name": name or f"breakwater_d{d:g}_H{H:g}_T{T:g}",
@@ -165,14 +178,16 @@ def composite_breakwater(
         "probes": probes,
         "force_panels": [{"name": "wall", "start": [x_wall, mound_height],
                           "end": [x_wall, wall_crest],
-                          "n_probes": max(1, math.ceil(panel_height / num["dx"] - 1e-9)),
-                          "offset": num["dx"]}],
+                          "n_probes": max(1, math.ceil(panel_height / dm - 1e-9)),
+                          "offset": dm}],
         "shepard_region": {"x_min": dims["x_shepard"]},
         "run": _merge({"end_time": end_time, "force_rate": 1000.0, "gauge_rate": 50.0,
                        "snapshot_windows": [{"start": max(0.0, end_time - T), "end": end_time,
                                              "interval": T / 20.0}],
                        "checkpoint_interval": 5.0}, run),
     }
+    if refinement is not None:
+        scene["refinement"] = dict(refinement)
     return scene_from_dict(scene, source=f"composite_breakwater(d={d:g}, H={H:g})", warn=warn)
 
 
@@ -271,15 +286,18 @@ def still_tank(
     numerics: dict | None = None,
     physics: dict | None = None,
     run: dict | None = None,
+    refinement: dict | None = None,
     warn: bool = True,
 ) -> Scene:
     """Closed rectangular tank (walls up to ``height``, default 1.5 depth) of still water.
 
     One gauge at mid-width, a pressure probe at mid-width dx above the bed, and a force panel
     on the left wall from the bed to the top (its hydrostatic force is rho0 g depth^2 / 2).
+    ``refinement`` splits the particles during the run (probe and panel at the fine dx).
     """
     height = 1.5 * depth if height is None else height
     num = _merge({"dx": dx}, numerics)
+    dm = _measurement_dx(num["dx"], refinement)
     scene = {
         "name": name or f"still_tank_{width:g}x{depth:g}",
         "description": f"Closed tank {width:g} m wide, still water {depth:g} m deep",
@@ -292,9 +310,11 @@ def still_tank(
         "fluid": [{"type": "fill", "name": "water", "level": depth, "x_min": 0.0,
                    "x_max": width}],
         "gauges": [{"name": "centre", "x": 0.5 * width}],
-        "probes": [{"name": "bed_centre", "x": 0.5 * width, "z": num["dx"]}],
+        "probes": [{"name": "bed_centre", "x": 0.5 * width, "z": dm}],
         "force_panels": [{"name": "left_wall", "start": [0.0, 0.0], "end": [0.0, height],
-                          "offset": num["dx"]}],
+                          "offset": dm}],
         "run": _merge({"end_time": end_time}, run),
     }
+    if refinement is not None:
+        scene["refinement"] = dict(refinement)
     return scene_from_dict(scene, source=f"still_tank({width:g}x{depth:g})", warn=warn)

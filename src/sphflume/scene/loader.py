@@ -28,7 +28,7 @@ from sphflume.scene import geometry
 from sphflume.schema import InputError, schema_errors, short_repr
 from sphflume.scene.model import (
     Box, FluidFill, FluidRectangle, ForcePanel, Gauge, Numerics, OpenBox, Paddle, Physics,
-    Probe, Run, Scene, SnapshotWindow, Wall, Wave, WaveComponents,
+    Probe, Refinement, Run, Scene, SnapshotWindow, Wall, Wave, WaveComponents,
 )
 
 __all__ = [
@@ -311,6 +311,9 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
                       f"z_min < z_max)")
     else:
         _check_size(domain, walls, dx, data.get("domain") is None, errors)
+    refinement = _resolve_refinement(data.get("refinement"), data["run"], errors)
+    if refinement is not None and not errors:
+        _check_size(domain, walls, refinement.fine_dx(dx), data.get("domain") is None, errors)
     if errors:
         raise SceneError(errors, source)
 
@@ -385,7 +388,10 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
         paddle = _resolve_paddle(paddle_raw, walls, water_level, domain, numerics, errors, notes,
                                  Path(base_dir) if base_dir is not None else Path.cwd())
 
-    gauges, probes, panels = _resolve_measurements(data, walls, paddle, domain, numerics,
+    # with a refinement, probes and panels are laid out for (and checked against) the fine dx
+    measured = numerics if refinement is None else _replace(
+        numerics, dx=refinement.fine_dx(dx))
+    gauges, probes, panels = _resolve_measurements(data, walls, paddle, domain, measured,
                                                    water_level, errors, notes)
 
     shepard = None
@@ -405,7 +411,7 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
         name=data.get("name", "scene"), description=data.get("description", ""),
         water_level=water_level, numerics=numerics, physics=physics, domain=domain,
         walls=walls, fluid=tuple(fluid), run=run, paddle=paddle, gauges=gauges, probes=probes,
-        force_panels=panels, shepard_region=shepard,
+        force_panels=panels, shepard_region=shepard, refinement=refinement,
     )
     # every region must produce particles
     from sphflume.scene.lattice import scene_fluid_particles
@@ -857,6 +863,19 @@ def _resolve_panel(n, raw, name, walls, dx, errors) -> ForcePanel | None:
                       normal=(float(normal[0]), float(normal[1])), wall=wall.name)
 
 
+def _resolve_refinement(raw, raw_run, errors) -> Refinement | None:
+    """The ``refinement`` block (schema-checked): the split must fall inside the run."""
+    if raw is None:
+        return None
+    refinement = Refinement(split_time=float(raw["split_time"]),
+                            daughters=int(raw.get("daughters", 4)))  # 4.0 is an integer
+    end_time = float(raw_run["end_time"])
+    if not refinement.split_time < end_time:
+        errors.append(f"refinement.split_time: {refinement.split_time:g} s is not before "
+                      f"run.end_time = {end_time:g} s (allowed: 0 < split_time < end_time)")
+    return refinement
+
+
 def _resolve_run(raw, errors) -> Run:
     end_time = float(raw["end_time"])
     windows = []
@@ -954,6 +973,9 @@ def scene_to_dict(scene: Scene) -> dict:
     if scene.shepard_region is not None:
         out["shepard_region"] = {f.name: getattr(scene.shepard_region, f.name)
                                  for f in fields(OpenBox)}
+    if scene.refinement is not None:  # absent (not null) without one: old scenes dump as before
+        out["refinement"] = {"split_time": scene.refinement.split_time,
+                             "daughters": scene.refinement.daughters}
     r = scene.run
     out["run"] = {
         "end_time": r.end_time, "force_rate": r.force_rate, "probe_rate": r.probe_rate,

@@ -18,7 +18,8 @@ from sphflume.scene import geometry
 __all__ = [
     "Numerics", "Physics", "Box", "OpenBox", "Wall", "FluidRectangle", "FluidFill", "Wave",
     "WaveComponents",
-    "Paddle", "Gauge", "Probe", "ForcePanel", "SnapshotWindow", "Run", "Scene", "DEFAULT_H_FACTOR",
+    "Paddle", "Gauge", "Probe", "ForcePanel", "SnapshotWindow", "Run", "Refinement", "Scene",
+    "DEFAULT_H_FACTOR",
 ]
 
 #: h = 0.92 sqrt(2) dx (SPHysics 2D; DESIGN section 3)
@@ -355,6 +356,24 @@ class Run:
 
 
 @dataclass(frozen=True)
+class Refinement:
+    """Particle splitting during the run (Neves et al. 2013; Didier et al., section 2.3).
+
+    At ``split_time`` (s) every fluid particle becomes ``daughters`` particles (2, 3 or 4) and
+    the run goes on at the fine spacing dx / sqrt(daughters) (docs/refinement.md).
+    """
+
+    split_time: float
+    daughters: int = 4
+
+    def fine_dx(self, dx: float) -> float:
+        """Particle spacing after the split (m): dx / sqrt(daughters) (dx / 2 for 4)."""
+        from sphflume.sph.splitting import fine_spacing
+
+        return fine_spacing(dx, self.daughters)
+
+
+@dataclass(frozen=True)
 class Scene:
     """A fully resolved scene (the loader's output); see docs/scene.md."""
 
@@ -372,6 +391,7 @@ class Scene:
     probes: tuple[Probe, ...] = ()
     force_panels: tuple[ForcePanel, ...] = ()
     shepard_region: OpenBox | None = None
+    refinement: Refinement | None = None
     # non-fatal findings of the loader's cross-field checks (also issued as SceneWarning)
     warnings: tuple[str, ...] = field(default=(), compare=False)
 
@@ -390,6 +410,14 @@ class Scene:
             b_list.append(face[1:])
             s_list.append(np.array([-1.0]))
         return np.concatenate(a_list), np.concatenate(b_list), np.concatenate(s_list)
+
+    @property
+    def measurement_dx(self) -> float:
+        """Spacing the gauges, probes and force panels are laid out for (m): the finest dx of
+        the run (numerics.dx, or the fine spacing of the refinement)."""
+        if self.refinement is None:
+            return self.numerics.dx
+        return self.refinement.fine_dx(self.numerics.dx)
 
     def paddle_depth(self) -> float:
         if self.paddle is None or self.paddle.depth is None:

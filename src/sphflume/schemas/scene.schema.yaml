@@ -118,6 +118,21 @@ properties:
     type: [object, "null"]
     $ref: "#/$defs/open_box"
     default: null
+  refinement:
+    description: >
+      split every fluid particle into daughters at split_time and go on at the fine spacing
+      dx / sqrt(daughters) (Neves et al. 2013; docs/refinement.md) (null = no splitting)
+    type: [object, "null"]
+    default: null
+    additionalProperties: false
+    required: [split_time]
+    properties:
+      split_time: {type: number, exclusiveMinimum: 0, description: simulated time of the split, s (before run.end_time)}
+      daughters:
+        type: integer
+        enum: [2, 3, 4]
+        default: 4
+        description: "daughters per particle: 4 (square, dx/2), 2 (diagonal pair, dx/sqrt 2) or 3 (triangle, dx/sqrt 3)"
   run:
     type: object
     additionalProperties: false

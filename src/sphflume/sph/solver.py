@@ -104,7 +104,7 @@ class Solver:
     def __init__(self, params: SolverParams, fluid_x, fluid_z, fluid_rho, fluid_mass,
                  walls: WallParticles, domain: tuple[float, float, float, float],
                  motions: dict[int, WallMotion] | None = None, threads: int | None = None,
-                 fluid_u=None, fluid_w=None, time: float = 0.0):
+                 fluid_u=None, fluid_w=None, time: float = 0.0, fluid_tau=None):
         self.params = params
         if threads is not None:
             numba.set_num_threads(int(threads))
@@ -118,6 +118,8 @@ class Solver:
         self.w = f8(fluid_w) if fluid_w is not None else np.zeros(n)
         self.rho, self.mass = f8(fluid_rho), f8(fluid_mass)
         self.tau_xx, self.tau_xz, self.tau_zz = np.zeros(n), np.zeros(n), np.zeros(n)
+        if fluid_tau is not None:  # SPS stress (xx, xz, zz) of a state carried over (splitting)
+            self.tau_xx, self.tau_xz, self.tau_zz = (f8(t) for t in fluid_tau)
         self.particle_id = np.arange(n, dtype=np.int64)
         self.active = np.ones(n, dtype=np.bool_)
         self.n = n

@@ -1,0 +1,285 @@
+"""Particle splitting (refinement, Neves et al. 2013): the split formula, daughters near walls,
+a still tank split during the run, checkpoint/resume across the split, scene fields."""
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphflume.flume.refine import push_off_walls, wall_segments_now
+from sphflume.flume.run import FlumeRun, run_scene
+from sphflume.scene import SceneError, geometry, scene_from_dict, scene_to_dict, write_scene
+from sphflume.scene.breakwater import flat_flume, still_tank
+from sphflume.scene.lattice import lattice_indices, lattice_positions
+from sphflume.scene.loader import dump_scene
+from sphflume.sph.splitting import DAUGHTER_OFFSETS, fine_spacing, split_particles
+
+
+def _mothers(n=500, seed=1):
+    rng = np.random.default_rng(seed)
+    return dict(x=rng.uniform(0, 2, n), z=rng.uniform(0, 0.5, n), u=rng.normal(0, 0.3, n),
+                w=rng.normal(0, 0.3, n), rho=rng.uniform(995, 1010, n),
+                mass=1000 * 0.02**2 * rng.uniform(0.98, 1.02, n))
+
+
+@pytest.mark.parametrize("k", [2, 3, 4])
+def test_split_conserves_mass_momentum_and_volume(k):
+    m = _mothers()
+    d = split_particles(m["x"], m["z"], m["u"], m["w"], m["rho"], m["mass"], 0.02, k)
+    n = m["x"].size
+    assert d["x"].size == k * n and np.array_equal(d["mother"], np.repeat(np.arange(n), k))
+    family_mass = d["mass"].reshape(n, k)
+    # every family's mass adds up to its mother's to the last bit (exact sum of the floats)
+    assert all(math.fsum(row) == mass for row, mass in zip(family_mass, m["mass"]))
+    assert math.fsum(d["mass"]) == math.fsum(m["mass"])
+    assert np.array_equal(d["u"], np.repeat(m["u"], k)) and np.array_equal(
+        d["rho"], np.repeat(m["rho"], k))
+    rel = 0.0 if k in (2, 4) else 1e-15  # m/3 is rounded; m/2 and m/4 are exact
+    for name, value in (("momentum x", "u"), ("momentum z", "w")):
+        total = math.fsum(d["mass"] * d[value])
+        assert total == pytest.approx(math.fsum(m["mass"] * m[value]), rel=rel, abs=0), name
+    volume = math.fsum(d["mass"] / d["rho"])
+    assert volume == pytest.approx(math.fsum(m["mass"] / m["rho"]), rel=rel, abs=0)
+    # the daughters' centre of mass is the mother's position
+    cx = (family_mass * d["x"].reshape(n, k)).sum(axis=1) / family_mass.sum(axis=1)
+    assert np.allclose(cx, m["x"], rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("k", [2, 3, 4])
+def test_daughters_stay_in_the_mothers_cell(k):
+    offsets = DAUGHTER_OFFSETS[k]
+    assert np.all(np.abs(offsets) < 0.5)  # inside the mother's dx cell, on both axes
+    assert np.allclose(offsets.mean(axis=0), 0.0, atol=1e-15)
+    # the family's nearest-neighbour distance is the fine spacing dx / sqrt(k)
+    gaps = [np.hypot(*(a - b)) for i, a in enumerate(offsets) for b in offsets[i + 1:]]
+    assert min(gaps) == pytest.approx(fine_spacing(1.0, k) if k != 3 else 1 / math.sqrt(3))
+
+
+def test_four_daughters_of_a_lattice_are_the_half_spacing_lattice():
+    dx = 0.04
+    i, j = lattice_indices(0.0, 0.4, 0.0, 0.2, dx)
+    x, z = lattice_positions(i, j, dx)
+    one = np.ones_like(x)
+    d = split_particles(x, z, 0 * one, 0 * one, 1000 * one, 1000 * dx**2 * one, dx, 4)
+    fi, fj = lattice_indices(0.0, 0.4, 0.0, 0.2, dx / 2)
+    fx, fz = lattice_positions(fi, fj, dx / 2)
+    got = sorted(zip(np.round(d["x"], 12), np.round(d["z"], 12)))
+    assert got == sorted(zip(np.round(fx, 12), np.round(fz, 12)))
+    assert np.all(d["mass"] == 1000 * dx**2 / 4)
+
+
+def test_bad_number_of_daughters():
+    with pytest.raises(ValueError, match="daughters must be one of"):
+        split_particles([0.0], [0.0], [0.0], [0.0], [1000.0], [1.0], 0.02, 5)
+
+
+def test_daughters_of_mothers_next_to_walls_stay_out_of_the_walls():
+    scene = still_tank(1.0, 0.3, 0.04, end_time=1.0, refinement={"split_time": 0.5},
+                       warn=False)
+    dx = 0.04
+    # mothers hugging the bed, the walls and the corners, some nearer than dx/4 to a wall
+    xs = [0.5, 0.3, 0.005, 0.995, 0.008, 0.992, 0.03, 0.5]
+    zs = [0.004, 0.009, 0.15, 0.2, 0.006, 0.007, 0.03, 0.15]
+    one = np.ones(len(xs))
+    d = split_particles(xs, zs, one, 0 * one, 1000 * one, 0.4 * one, dx, 4)
+    segments = wall_segments_now(scene)
+    clearance = scene.numerics.wall_clearance * fine_spacing(dx, 4)
+    x, z, moved = push_off_walls(d["x"], d["z"], d["mother"], segments, clearance)
+    a, b, side = segments
+    assert np.all(geometry.on_fluid_side(x, z, a, b, side, min_distance=clearance * (1 - 1e-6)))
+    assert moved == 6  # all but the mother in the middle and the one 3 dx/4 off the corner
+    # families keep their shape (each moved as a whole)
+    shift_x = (x - d["x"]).reshape(-1, 4)
+    shift_z = (z - d["z"]).reshape(-1, 4)
+    assert np.allclose(shift_x, shift_x[:, :1]) and np.allclose(shift_z, shift_z[:, :1])
+    assert np.all(shift_x[[6, 7]] == 0) and np.all(shift_z[[6, 7]] == 0)
+    assert np.all(shift_z[[0, 1]] > 0) and np.all(shift_x[[0, 1]] == 0)  # up, off the bed
+    assert np.all(shift_x[4] > 0) and np.all(shift_z[4] > 0)  # out of the corner
+
+
+# --------------------------------------------------------------------- still tank, in the run
+TANK = dict(width=0.4, depth=0.3, end_time=0.9, settle_time=0.3)
+SPLIT_TIME = 0.45
+WINDOW = (0.65, 0.9)
+
+
+def _run_tank(tmp, name, dx, refinement):
+    scene = still_tank(TANK["width"], TANK["depth"], dx, end_time=TANK["end_time"],
+                       refinement=refinement, physics={"settle_time": TANK["settle_time"]},
+                       warn=False)
+    path = write_scene(scene, tmp / f"{name}.yaml")
+    result = run_scene(path, tmp / name / "forces.nc", threads=1, progress=False)
+    return result, xr.open_dataset(result.forces_path, decode_timedelta=False)
+
+
+@pytest.fixture(scope="module")
+def tanks(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("tanks")
+    split = _run_tank(tmp, "split", 0.04, {"split_time": SPLIT_TIME, "daughters": 4})
+    fine = _run_tank(tmp, "fine", 0.02, None)
+    return split, fine
+
+
+def _errors(ds, window):
+    """(probe pressure error, wall force error, wall force std) relative to hydrostatics."""
+    t = ds.time.values
+    m = (t >= window[0]) & (t <= window[1])
+    z = float(ds.probe_z.values[0])
+    p_hydro = 1000 * 9.81 * (TANK["depth"] - z)
+    f_hydro = float(ds.hydrostatic_force.values[0])
+    p = ds.probe_pressure.values[0, m]
+    f = ds.wall_force.values[0, m]
+    return (p.mean() - p_hydro) / p_hydro, (f.mean() - f_hydro) / f_hydro, f.std() / f_hydro
+
+
+def test_still_tank_split_continues_stably_near_the_fine_run(tanks):
+    (res_s, split), (res_f, fine) = tanks
+    assert split.attrs["complete"] == "true" and res_s.escaped == 0
+    assert split.attrs["refinement_split_time_s"] == SPLIT_TIME
+    assert split.attrs["refinement_dx_coarse_m"] == 0.04
+    assert split.attrs["refinement_dx_fine_m"] == 0.02
+    assert split.attrs["refinement_done"] == "true"
+    assert split.attrs["n_fluid"] == 4 * split.attrs["refinement_n_fluid_coarse"]
+    # the same probes and panel in both runs (laid out for the fine dx from the start)
+    assert np.array_equal(split.probe_z.values, fine.probe_z.values)
+    assert np.all(np.isfinite(split.wall_force.values))
+    p_split, f_split, f_std_split = _errors(split, WINDOW)
+    p_fine, f_fine, _ = _errors(fine, WINDOW)
+    # Tolerance: the unsplit run at dx = 0.02 m itself reads the bed probe 7.5 % and the wall
+    # force 12 % below hydrostatics (the pressure of a WCSPH still water column with these
+    # walls is zero about 0.8 dx below the top of the particle volume; the coarse run's 14 %
+    # and 24 %). After the split the column rings (acoustic mode, 4 d / c0 = 0.045 s, about
+    # +-30 % of the force at first, halving in ~0.4 s): its mean over the window is within 3 %
+    # of the fine run's, measured 1-2 %.
+    assert abs(p_split - p_fine) < 0.03, (p_split, p_fine)
+    assert abs(f_split - f_fine) < 0.03, (f_split, f_fine)
+    # the ringing decays
+    _, _, std_early = _errors(split, (SPLIT_TIME, SPLIT_TIME + 0.1))
+    assert f_std_split < std_early
+    _, _, std_late = _errors(split, (WINDOW[1] - 0.1, WINDOW[1]))
+    print(f"split: probe {100 * p_split:+.1f} %, force {100 * f_split:+.1f} % (std "
+          f"{100 * f_std_split:.1f} %); fine: probe {100 * p_fine:+.1f} %, force "
+          f"{100 * f_fine:+.1f} %; force std just after the split {100 * std_early:.1f} %, "
+          f"at the end {100 * std_late:.1f} %; wall {res_s.wall_seconds:.1f} s split, "
+          f"{res_f.wall_seconds:.1f} s fine")
+    assert std_late < 0.7 * std_early
+
+
+def test_split_daughters_are_in_the_fluid_and_the_snapshot_ids(tmp_path):
+    scene = still_tank(TANK["width"], TANK["depth"], 0.04, end_time=0.2,
+                       refinement={"split_time": 0.1}, run={"snapshot_times": [0.05, 0.15]},
+                       physics={"settle_time": 0.1}, warn=False)
+    path = write_scene(scene, tmp_path / "tank.yaml")
+    job = FlumeRun(path, tmp_path / "out" / "forces.nc", progress=False)
+    job.settle()
+    coarse = job.solver
+    n_coarse = coarse.n
+    mass_before = math.fsum(coarse.mass)
+    job.run()
+    fine = job.solver
+    assert fine.n == 4 * n_coarse and fine.params.dx == 0.02
+    assert fine.params.ref_sound_speed == coarse.params.ref_sound_speed  # c0 unchanged
+    assert fine.params.smoothing_length == pytest.approx(coarse.params.smoothing_length / 2)
+    assert fine.walls.size > coarse.walls.size
+    info = job.refine_info
+    assert info["n_coarse"] == n_coarse and info["dx_fine"] == 0.02
+    a, b, side = wall_segments_now(scene)
+    assert np.all(geometry.on_fluid_side(fine.x, fine.z, a, b, side))
+    # the mass at the split is the mass before it (the split itself conserves it exactly;
+    # the fine solver guards it to 1e-12 from there on)
+    assert math.fsum(fine.mass) == pytest.approx(mass_before, rel=1e-13)
+    snaps = xr.open_dataset(tmp_path / "out" / "snapshots.nc", decode_timedelta=False)
+    assert snaps.sizes["particle"] == 4 * n_coarse
+    before, after = snaps.active.values
+    assert before.sum() == n_coarse and np.all(before[::4] == 1)  # mother i at index 4 i
+    assert after.sum() == 4 * n_coarse
+
+
+# --------------------------------------------------------------------- checkpoint / resume
+def _flume_with_refinement(tmp_path, split_time, end_time=0.3, checkpoint=0.1):
+    doc = scene_to_dict(flat_flume(0.2, 0.04, 1.0, 0.04, length=1.2, end_time=end_time,
+                                   warn=False))
+    doc["refinement"] = {"split_time": split_time, "daughters": 4}
+    doc["physics"]["settle_time"] = 0.0
+    doc["run"]["checkpoint_interval"] = checkpoint
+    scene = scene_from_dict(doc, warn=False)
+    return write_scene(scene, tmp_path / "flume.yaml")
+
+
+@pytest.mark.parametrize("split_time, stop_at, refined", [(0.15, 0.15, True),
+                                                          (0.15, 0.05, False)],
+                         ids=["checkpoint-after-split", "checkpoint-before-split"])
+def test_resume_across_the_split_gives_the_same_series(tmp_path, split_time, stop_at, refined):
+    path = _flume_with_refinement(tmp_path, split_time)
+    full = FlumeRun(path, tmp_path / "full" / "forces.nc", progress=False).run()
+    cut = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
+    assert cut.run(stop_at=stop_at) is None
+    assert cut.refined == refined  # checkpoints every 0.1 s: at 0.2 s, or at 0.1 s
+    resumed = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
+    assert resumed.restore()
+    assert resumed.refined == cut.refined
+    if resumed.refined:  # a checkpoint after the split resumes at the fine resolution
+        assert resumed.solver.params.dx == 0.02 and resumed.solver.n == cut.solver.n
+    resumed.run()
+    a = xr.open_dataset(full.forces_path, decode_timedelta=False)
+    b = xr.open_dataset(tmp_path / "cut" / "forces.nc", decode_timedelta=False)
+    assert np.array_equal(a.time.values, b.time.values)
+    assert np.array_equal(a.gauge_elevation.values, b.gauge_elevation.values)
+    assert np.array_equal(a.paddle_position.values, b.paddle_position.values)
+    assert np.array_equal(a.paddle_velocity.values, b.paddle_velocity.values)
+    for key in ("refinement_split_time_s", "refinement_n_fluid_fine", "n_fluid", "steps"):
+        assert a.attrs[key] == b.attrs[key], key
+    # the paddle moves on smoothly through the split: no jump in its velocity
+    t = a.time.values
+    i = int(np.searchsorted(t, split_time))
+    v = a.paddle_velocity.values
+    assert abs(v[i + 1] - v[i]) < 5 * np.max(np.abs(np.diff(v[: i])))
+
+
+# --------------------------------------------------------------------- scene fields
+def _tank_doc(**refinement):
+    # probes and panel laid out for the fine dx (a coarse panel fails the fine spacing check)
+    doc = scene_to_dict(still_tank(1.0, 0.3, 0.04, end_time=1.0,
+                                   refinement={"split_time": 0.5, "daughters": 4}, warn=False))
+    doc["refinement"] = refinement
+    return doc
+
+
+@pytest.mark.parametrize("refinement, field, allowed", [
+    ({"split_time": 1.0}, "refinement.split_time", "split_time < end_time"),
+    ({"split_time": 2.0, "daughters": 4}, "refinement.split_time", "split_time < end_time"),
+    ({"split_time": 0.5, "daughters": 5}, "refinement.daughters", "allowed: 2, 3, 4"),
+    ({"split_time": -0.5}, "refinement.split_time", "> 0"),
+    ({"daughters": 4}, "refinement", "split_time"),
+    ({"split_time": 0.5, "factor": 2}, "refinement", "factor"),
+])
+def test_bad_refinement_fields_are_named(refinement, field, allowed):
+    with pytest.raises(SceneError) as info:
+        scene_from_dict(_tank_doc(**refinement), warn=False)
+    text = "\n".join(info.value.messages)
+    assert field in text and allowed in text, text
+
+
+def test_refinement_round_trips_and_sets_the_measurement_spacing():
+    scene = scene_from_dict(_tank_doc(split_time=0.5, daughters=4.0), warn=False)
+    assert scene.refinement.daughters == 4 and isinstance(scene.refinement.daughters, int)
+    assert scene.measurement_dx == 0.02
+    again = scene_from_dict(scene_to_dict(scene), warn=False)
+    assert again == scene
+    # a scene without refinement dumps as before (no refinement key) and pays nothing
+    plain = still_tank(1.0, 0.3, 0.04, end_time=1.0, warn=False)
+    assert plain.refinement is None and "refinement" not in dump_scene(plain)
+    assert plain.measurement_dx == 0.04
+    three = scene_from_dict(_tank_doc(split_time=0.5, daughters=3), warn=False)
+    assert three.measurement_dx == pytest.approx(0.04 / math.sqrt(3))
+    assert three.force_panels[0].spacing <= three.measurement_dx
+
+
+def test_a_run_without_refinement_has_no_refinement_attributes(tmp_path):
+    scene = still_tank(0.4, 0.2, 0.04, end_time=0.02, physics={"settle_time": 0.0}, warn=False)
+    path = write_scene(scene, tmp_path / "plain.yaml")
+    job = FlumeRun(path, tmp_path / "plain" / "forces.nc", progress=False)
+    assert job.refinement is None and np.array_equal(job.snapshot_ids, np.arange(job.solver.n))
+    job.run()
+    ds = xr.open_dataset(tmp_path / "plain" / "forces.nc", decode_timedelta=False)
+    assert not any(k.startswith("refinement") for k in ds.attrs)
