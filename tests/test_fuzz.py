@@ -45,7 +45,7 @@ def _flume():
     """A resolved flat flume with every optional block used: panel, probes, windows, Shepard."""
     doc = scene_to_dict(flat_flume(0.3, 0.1, 1.3, 0.025, length=2.0, warn=False))
     doc["force_panels"] = [{"name": "end", "start": [2.0, 0.0], "end": [2.0, 0.4],
-                            "spacing": 0.02, "offset": 0.025}]
+                            "spacing": 0.01, "offset": 0.025}]
     doc["probes"] = [{"name": "bed", "x": 1.0, "z": 0.03}]
     doc["shepard_region"] = {"x_min": 1.5, "x_max": None, "z_min": None, "z_max": None}
     doc["run"].update(snapshot_times=[0.5, 1.0],
@@ -53,6 +53,7 @@ def _flume():
                       checkpoint_interval=1.0, end_time=2.0)
     doc["fluid"].append({"type": "rectangle", "name": "box", "x_min": 1.0, "x_max": 1.5,
                          "z_min": 0.3, "z_max": 0.35})
+    doc["refinement"] = {"split_time": 1.5, "daughters": 4}
     return doc
 
 

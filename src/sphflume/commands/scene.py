@@ -1,6 +1,7 @@
 """`sphflume scene ...`: build scene files and check them.
 
     sphflume scene breakwater --d 0.326 --H 0.12 --T 1.3 --dx 0.01 -o scene.yaml
+    sphflume scene breakwater --d 0.326 --H 0.12 --dx 0.04 --split-time 8 -o split.yaml
     sphflume scene flat --depth 0.326 --H 0.06 --T 1.3 --dx 0.01 -o flume.yaml
     sphflume scene tank --width 1 --depth 0.5 --dx 0.02 -o tank.yaml
     sphflume scene check scene.yaml
@@ -26,6 +27,11 @@ def register(sub) -> None:
     b.add_argument("--config", default=None,
                    help="study config YAML whose geometry/waves/resolution keys are used")
     b.add_argument("--no-absorption", action="store_true", help="turn active absorption off")
+    b.add_argument("--split-time", type=float, default=None,
+                   help="split every fluid particle at this time, s (refinement; "
+                        "docs/refinement.md)")
+    b.add_argument("--daughters", type=int, default=4, choices=(2, 3, 4),
+                   help="daughters per particle at the split (default 4: dx/2)")
     b.add_argument("--name", default=None, help="scene name")
     b.add_argument("-o", "--output", required=True, help="scene YAML to write")
     b.set_defaults(func=_breakwater)
@@ -69,7 +75,9 @@ def _summary(scene, path) -> None:
     print(f"{path}: scene {scene.name!r}, dx = {scene.numerics.dx:g} m, {n} fluid particles, "
           f"{len(scene.walls)} wall(s), {len(scene.gauges)} gauge(s), {len(scene.probes)} "
           f"probe(s), {len(scene.force_panels)} force panel(s)"
-          + (f", paddle stroke {scene.make_paddle().stroke:.4g} m" if scene.paddle else ""))
+          + (f", paddle stroke {scene.make_paddle().stroke:.4g} m" if scene.paddle else "")
+          + (f"; split into {scene.refinement.daughters} at t = {scene.refinement.split_time:g} s"
+             f" (dx -> {scene.measurement_dx:.4g} m)" if scene.refinement else ""))
     for w in scene.warnings:
         print(f"warning: {w}", file=sys.stderr)
 
@@ -101,8 +109,11 @@ def _breakwater(args) -> int:
         print(f"{prog}: give --dx or --config with resolution.dx", file=sys.stderr)
         return 2
     try:
+        refinement = (None if args.split_time is None else
+                      {"split_time": args.split_time, "daughters": args.daughters})
         scene = breakwater_from_config(config, args.d, args.H, name=args.name,
-                                       absorption=not args.no_absorption, warn=False)
+                                       absorption=not args.no_absorption,
+                                       refinement=refinement, warn=False)
     except (SceneError, ValueError) as exc:
         return input_error(prog, exc)
     return _write(scene, args.output)
