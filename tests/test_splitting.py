@@ -283,3 +283,19 @@ def test_a_run_without_refinement_has_no_refinement_attributes(tmp_path):
     job.run()
     ds = xr.open_dataset(tmp_path / "plain" / "forces.nc", decode_timedelta=False)
     assert not any(k.startswith("refinement") for k in ds.attrs)
+
+
+def test_cli_breakwater_with_a_split(tmp_path):
+    from sphflume.cli import main
+    from sphflume.scene import load_scene
+
+    out = tmp_path / "split.yaml"
+    assert main(["scene", "breakwater", "--d", "0.326", "--H", "0.12", "--dx", "0.04",
+                 "--end-time", "3", "--split-time", "1.5", "-o", str(out)]) == 0
+    scene = load_scene(out, warn=False)
+    assert scene.refinement.split_time == 1.5 and scene.refinement.daughters == 4
+    assert scene.numerics.dx == 0.04 and scene.measurement_dx == 0.02
+    panel = scene.force_panels[0]
+    assert panel.offset == 0.02 and panel.spacing <= 0.02
+    assert main(["scene", "breakwater", "--d", "0.326", "--H", "0.12", "--dx", "0.04",
+                 "--end-time", "3", "--split-time", "3", "-o", str(out)]) == 2
