@@ -46,7 +46,7 @@ def _flume():
     blocks."""
     doc = scene_to_dict(flat_flume(0.3, 0.1, 1.3, 0.025, length=2.0, warn=False))
     doc["force_panels"] = [{"name": "end", "start": [2.0, 0.0], "end": [2.0, 0.4],
-                            "spacing": 0.02, "offset": 0.025}]
+                            "spacing": 0.01, "offset": 0.025}]
     doc["probes"] = [{"name": "bed", "x": 1.0, "z": 0.03}]
     doc["shepard_region"] = {"x_min": 1.5, "x_max": None, "z_min": None, "z_max": None}
     doc["run"].update(snapshot_times=[0.5, 1.0],
@@ -57,6 +57,7 @@ def _flume():
     doc["blocks"] = [{"name": "on_bed", "center": [1.3, 0.03], "width": 0.1, "height": 0.06},
                      {"name": "tilted", "center": [1.7, 0.15], "width": 0.1, "height": 0.05,
                       "angle": 20.0, "dry_faces": ["top"], "spacing": 0.02, "offset": 0.025}]
+    doc["refinement"] = {"split_time": 1.5, "daughters": 4}
     return doc
 
 
