@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit, prange
 
 from sphflume.sph.kernel import kernel_gradient_factor, kernel_value, wall_line_integral
@@ -98,22 +99,23 @@ def fluid_fluid_rates(
     diffusion_coef = 2.0 * diffusion_delta * h * ref_sound_speed
     hydrostatic_gradient = rest_density * gravity / (ref_sound_speed * ref_sound_speed)
     w_coef = 3.0 / (2.0 * math.pi * h * h)
+    # particle-major copies (one or two cache lines per particle instead of one per array:
+    # a pair reads 12 values of b and adds 15 to it)
+    inp = np.empty((n, 12))
+    acc = np.zeros((n, 16))
     for a in prange(n):
-        drho_dt[a] = 0.0
-        ax[a] = 0.0
-        az[a] = 0.0
-        pax[a] = 0.0
-        paz[a] = 0.0
-        m_xx_out[a] = 0.0
-        m_xz_out[a] = 0.0
-        m_zz_out[a] = 0.0
-        visc_max[a] = 0.0
-        dudx[a] = 0.0
-        dudz[a] = 0.0
-        dwdx[a] = 0.0
-        dwdz[a] = 0.0
-        xsph_u[a] = 0.0
-        xsph_w[a] = 0.0
+        inp[a, 0] = x[a]
+        inp[a, 1] = z[a]
+        inp[a, 2] = u[a]
+        inp[a, 3] = w[a]
+        inp[a, 4] = rho[a]
+        inp[a, 5] = c[a]
+        inp[a, 6] = mass[a]
+        inp[a, 7] = p_over_rho2[a]
+        inp[a, 8] = volume[a]
+        inp[a, 9] = txx_r2[a]
+        inp[a, 10] = txz_r2[a]
+        inp[a, 11] = tzz_r2[a]
     n_strips = (nx + STRIP_CELLS - 1) // STRIP_CELLS
     for colour in range(2):
         for s in prange((n_strips - colour + 1) // 2):
@@ -129,40 +131,40 @@ def fluid_fluid_rates(
                     else:
                         up_start, up_end = 0, 0
                     for a in range(cell_start[row + cx], cell_start[row + cx + 1]):
-                        xa = x[a]
-                        za = z[a]
-                        ua = u[a]
-                        wa = w[a]
-                        rhoa = rho[a]
-                        ca = c[a]
-                        ma = mass[a]
-                        vola = volume[a]
-                        pa_term = p_over_rho2[a]
-                        txx_a = txx_r2[a]
-                        txz_a = txz_r2[a]
-                        tzz_a = tzz_r2[a]
+                        xa = inp[a, 0]
+                        za = inp[a, 1]
+                        ua = inp[a, 2]
+                        wa = inp[a, 3]
+                        rhoa = inp[a, 4]
+                        ca = inp[a, 5]
+                        ma = inp[a, 6]
+                        vola = inp[a, 8]
+                        pa_term = inp[a, 7]
+                        txx_a = inp[a, 9]
+                        txz_a = inp[a, 10]
+                        tzz_a = inp[a, 11]
                         # a's own sums start from what earlier particles (as b) added
-                        s_drho = drho_dt[a]
-                        s_ax = ax[a]
-                        s_az = az[a]
-                        s_px = pax[a]
-                        s_pz = paz[a]
-                        s_mxx = m_xx_out[a]
-                        s_mxz = m_xz_out[a]
-                        s_mzz = m_zz_out[a]
-                        vmax = visc_max[a]
-                        g_uxx = dudx[a]
-                        g_uxz = dudz[a]
-                        g_wzx = dwdx[a]
-                        g_wzz = dwdz[a]
-                        s_xu = xsph_u[a]
-                        s_xw = xsph_w[a]
+                        s_drho = acc[a, 0]
+                        s_ax = acc[a, 1]
+                        s_az = acc[a, 2]
+                        s_px = acc[a, 3]
+                        s_pz = acc[a, 4]
+                        s_mxx = acc[a, 5]
+                        s_mxz = acc[a, 6]
+                        s_mzz = acc[a, 7]
+                        vmax = acc[a, 8]
+                        g_uxx = acc[a, 9]
+                        g_uxz = acc[a, 10]
+                        g_wzx = acc[a, 11]
+                        g_wzz = acc[a, 12]
+                        s_xu = acc[a, 13]
+                        s_xw = acc[a, 14]
                         # pairs (a, b): b after a in its row range, then b in the next row
                         for part in range(2):
                             b_start, b_end = (a + 1, row_end) if part == 0 else (up_start, up_end)
                             for b in range(b_start, b_end):
-                                rx = xa - x[b]
-                                rz = za - z[b]
+                                rx = xa - inp[b, 0]
+                                rz = za - inp[b, 1]
                                 r2 = rx * rx + rz * rz
                                 if r2 >= support2:
                                     continue
@@ -170,29 +172,29 @@ def fluid_fluid_rates(
                                 f = grad_coef * (half_inv_h - inv_r)
                                 gx = f * rx
                                 gz = f * rz
-                                vx = ua - u[b]
-                                vz = wa - w[b]
-                                mb = mass[b]
-                                rho_sum = rhoa + rho[b]
-                                volb = volume[b]
+                                vx = ua - inp[b, 2]
+                                vz = wa - inp[b, 3]
+                                mb = inp[b, 6]
+                                rho_sum = rhoa + inp[b, 4]
+                                volb = inp[b, 8]
                                 # continuity: v_ab . grad_a W is the same seen from b
                                 vdotg = vx * gx + vz * gz
                                 drho = vdotg
                                 # pressure gradient (symmetric form), correction matrices M_a, M_b
-                                pab = pa_term + p_over_rho2[b]
+                                pab = pa_term + inp[b, 7]
                                 s_px -= mb * pab * gx
                                 s_pz -= mb * pab * gz
-                                pax[b] += ma * pab * gx
-                                paz[b] += ma * pab * gz
+                                acc[b, 3] += ma * pab * gx
+                                acc[b, 4] += ma * pab * gz
                                 frr_xx = f * rx * rx
                                 frr_xz = f * rx * rz
                                 frr_zz = f * rz * rz
                                 s_mxx -= volb * frr_xx
                                 s_mxz -= volb * frr_xz
                                 s_mzz -= volb * frr_zz
-                                m_xx_out[b] -= vola * frr_xx
-                                m_xz_out[b] -= vola * frr_xz
-                                m_zz_out[b] -= vola * frr_zz
+                                acc[b, 5] -= vola * frr_xx
+                                acc[b, 6] -= vola * frr_xz
+                                acc[b, 7] -= vola * frr_zz
                                 # Morris laminar viscosity (v_ab antisymmetric)
                                 vr = vx * rx + vz * rz
                                 denom = r2 + eta2
@@ -204,18 +206,18 @@ def fluid_fluid_rates(
                                 amu = abs(mu)
                                 if amu > vmax:
                                     vmax = amu
-                                if amu > visc_max[b]:
-                                    visc_max[b] = amu
+                                if amu > acc[b, 8]:
+                                    acc[b, 8] = amu
                                 if artificial_alpha > 0.0 and vr < 0.0:
                                     # Monaghan (1992): Pi_ab = -alpha c_ab mu_ab / rho_ab
-                                    pi_ab = -artificial_alpha * (ca + c[b]) * mu * denom * inv_dr
+                                    pi_ab = -artificial_alpha * (ca + inp[b, 5]) * mu * denom * inv_dr
                                     fx -= pi_ab * gx
                                     fz -= pi_ab * gz
                                 if want_gradients:
                                     # SPS stress divergence with the stresses of the previous stage
-                                    sxx = txx_a + txx_r2[b]
-                                    sxz = txz_a + txz_r2[b]
-                                    szz = tzz_a + tzz_r2[b]
+                                    sxx = txx_a + inp[b, 9]
+                                    sxz = txz_a + inp[b, 10]
+                                    szz = tzz_a + inp[b, 11]
                                     fx += sxx * gx + sxz * gz
                                     fz += sxz * gx + szz * gz
                                     gvxx = vx * gx
@@ -226,46 +228,62 @@ def fluid_fluid_rates(
                                     g_uxz -= volb * gvxz
                                     g_wzx -= volb * gvzx
                                     g_wzz -= volb * gvzz
-                                    dudx[b] -= vola * gvxx
-                                    dudz[b] -= vola * gvxz
-                                    dwdx[b] -= vola * gvzx
-                                    dwdz[b] -= vola * gvzz
+                                    acc[b, 9] -= vola * gvxx
+                                    acc[b, 10] -= vola * gvxz
+                                    acc[b, 11] -= vola * gvzx
+                                    acc[b, 12] -= vola * gvzz
                                 s_ax += mb * fx
                                 s_az += mb * fz
-                                ax[b] -= ma * fx
-                                az[b] -= ma * fz
+                                acc[b, 1] -= ma * fx
+                                acc[b, 2] -= ma * fz
                                 if diffusion_delta > 0.0:
                                     # delta-SPH, hydrostatic part removed (antisymmetric in a, b;
                                     # r^2 + eta^2 in the denominator: bounded for close pairs)
-                                    drho_dyn = rho[b] - rhoa - hydrostatic_gradient * rz
+                                    drho_dyn = inp[b, 4] - rhoa - hydrostatic_gradient * rz
                                     diff = diffusion_coef * f * drho_dyn * r2 / denom
                                     s_drho += mb * drho - volb * diff
-                                    drho_dt[b] += ma * drho + vola * diff
+                                    acc[b, 0] += ma * drho + vola * diff
                                 else:
                                     s_drho += mb * drho
-                                    drho_dt[b] += ma * drho
+                                    acc[b, 0] += ma * drho
                                 if xsph_epsilon > 0.0:
                                     q = math.sqrt(r2) / h
                                     wab = 2.0 * w_coef * (0.25 * q * q - q + 1.0) / rho_sum
                                     s_xu -= xsph_epsilon * mb * wab * vx
                                     s_xw -= xsph_epsilon * mb * wab * vz
-                                    xsph_u[b] += xsph_epsilon * ma * wab * vx
-                                    xsph_w[b] += xsph_epsilon * ma * wab * vz
-                        drho_dt[a] = s_drho
-                        ax[a] = s_ax
-                        az[a] = s_az
-                        pax[a] = s_px
-                        paz[a] = s_pz
-                        m_xx_out[a] = s_mxx
-                        m_xz_out[a] = s_mxz
-                        m_zz_out[a] = s_mzz
-                        visc_max[a] = vmax
-                        dudx[a] = g_uxx
-                        dudz[a] = g_uxz
-                        dwdx[a] = g_wzx
-                        dwdz[a] = g_wzz
-                        xsph_u[a] = s_xu
-                        xsph_w[a] = s_xw
+                                    acc[b, 13] += xsph_epsilon * ma * wab * vx
+                                    acc[b, 14] += xsph_epsilon * ma * wab * vz
+                        acc[a, 0] = s_drho
+                        acc[a, 1] = s_ax
+                        acc[a, 2] = s_az
+                        acc[a, 3] = s_px
+                        acc[a, 4] = s_pz
+                        acc[a, 5] = s_mxx
+                        acc[a, 6] = s_mxz
+                        acc[a, 7] = s_mzz
+                        acc[a, 8] = vmax
+                        acc[a, 9] = g_uxx
+                        acc[a, 10] = g_uxz
+                        acc[a, 11] = g_wzx
+                        acc[a, 12] = g_wzz
+                        acc[a, 13] = s_xu
+                        acc[a, 14] = s_xw
+    for a in prange(n):
+        drho_dt[a] = acc[a, 0]
+        ax[a] = acc[a, 1]
+        az[a] = acc[a, 2]
+        pax[a] = acc[a, 3]
+        paz[a] = acc[a, 4]
+        m_xx_out[a] = acc[a, 5]
+        m_xz_out[a] = acc[a, 6]
+        m_zz_out[a] = acc[a, 7]
+        visc_max[a] = acc[a, 8]
+        dudx[a] = acc[a, 9]
+        dudz[a] = acc[a, 10]
+        dwdx[a] = acc[a, 11]
+        dwdz[a] = acc[a, 12]
+        xsph_u[a] = acc[a, 13]
+        xsph_w[a] = acc[a, 14]
 
 
 @njit(cache=True, parallel=True, fastmath=True)
