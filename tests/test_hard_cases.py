@@ -28,7 +28,7 @@ def hard_run(request, tmp_path_factory):
     tmp = tmp_path_factory.mktemp(request.param)
     scene = composite_breakwater(d=d, H=H, T=1.3, dx=0.025, end_time=end_time, warn=False)
     path = write_scene(scene, tmp / "scene.yaml")
-    job = FlumeRun(path, tmp / "forces.nc", threads=1, progress=False)
+    job = FlumeRun(path, tmp / "forces.nc", progress=False)  # all cores: CI time
     mass0 = job.solver.total_mass()
     job.settle()
     result = job.run()
