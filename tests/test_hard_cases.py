@@ -11,6 +11,7 @@ below 0.1 % of the fluid (the run's own limit stops it otherwise), mass conserve
 forces. The mean water level (issue #9: within 1 mm) needs whole periods at full height, so it
 is checked on the full-length (10 s) runs and a finer resolution, recorded in the README.
 """
+import numba
 import numpy as np
 import pytest
 import xarray as xr
@@ -28,7 +29,9 @@ def hard_run(request, tmp_path_factory):
     tmp = tmp_path_factory.mktemp(request.param)
     scene = composite_breakwater(d=d, H=H, T=1.3, dx=0.025, end_time=end_time, warn=False)
     path = write_scene(scene, tmp / "scene.yaml")
-    job = FlumeRun(path, tmp / "forces.nc", progress=False)  # all cores: CI time
+    # all the cores Numba may use (it runs alone in CI; other tests may have set fewer)
+    job = FlumeRun(path, tmp / "forces.nc", threads=numba.config.NUMBA_NUM_THREADS,
+                   progress=False)
     mass0 = job.solver.total_mass()
     job.settle()
     result = job.run()
