@@ -27,31 +27,23 @@ import numpy as np
 import pandas as pd
 
 from sphflume.analysis import paper as paper_tables
+from sphflume.analysis.tables import relative_difference, summary_value
 
 QUANTITIES = ("first_mean", "second_mean", "fmax_raw", "fmax_lowpass", "incident_height")
 UNITS = {"first_mean": "N/m", "second_mean": "N/m", "fmax_raw": "N/m", "fmax_lowpass": "N/m",
          "incident_height": "m"}
 
 
-def _get(summary: dict, *keys):
-    node = summary
-    for key in keys:
-        if not isinstance(node, dict) or key not in node:
-            return None
-        node = node[key]
-    return node
-
-
 def run_quantities(summary: dict) -> dict[str, float | None]:
     """The QUANTITIES of one run's summary (None where the run has no such value)."""
-    low = _get(summary, "maxima", "lowpass", "total") or {}
+    low = summary_value(summary, "maxima", "lowpass", "total") or {}
     first = low.get("first") or low.get("single") or {}
     return {
         "first_mean": first.get("mean_N"),
         "second_mean": (low.get("second") or {}).get("mean_N"),
-        "fmax_raw": _get(summary, "maxima", "raw", "total", "fmax", "max_N"),
+        "fmax_raw": summary_value(summary, "maxima", "raw", "total", "fmax", "max_N"),
         "fmax_lowpass": (low.get("fmax") or {}).get("max_N"),
-        "incident_height": _get(summary, "reflection", "incident_height_m"),
+        "incident_height": summary_value(summary, "reflection", "incident_height_m"),
     }
 
 
@@ -71,12 +63,6 @@ def paper_quantities(d: float, H: float, paper_dir=None) -> dict[str, float | No
         "fmax_lowpass": None,
         "incident_height": float(H),
     }
-
-
-def _relative(value, reference):
-    if value is None or reference is None or not math.isfinite(value) or reference == 0:
-        return math.nan
-    return float(value / reference - 1.0)
 
 
 def observed_order(dx, values) -> float:
@@ -102,8 +88,8 @@ def convergence_table(summaries: list[dict], paper_dir=None) -> pd.DataFrame:
     and the case's observed order for that quantity (see the module docstring)."""
     rows = []
     for s in summaries:
-        case = _get(s, "case", "id")
-        d, H = _get(s, "case", "d_m"), _get(s, "case", "H_m")
+        case = summary_value(s, "case", "id")
+        d, H = summary_value(s, "case", "d_m"), summary_value(s, "case", "H_m")
         run = s.get("run") or {}
         steps, n_fluid = run.get("steps"), run.get("n_fluid")
         base = {"case": case, "d_m": d, "H_m": H, "dx_m": run.get("dx_m"),
@@ -119,12 +105,12 @@ def convergence_table(summaries: list[dict], paper_dir=None) -> pd.DataFrame:
     if df.empty:
         return df
     df["value"] = df["value"].astype(float)
-    df["error_vs_paper"] = [_relative(v, p) for v, p in zip(df.value, df.paper_value)]
+    df["error_vs_paper"] = [relative_difference(v, p) for v, p in zip(df.value, df.paper_value)]
     df["error_vs_finest"] = math.nan
     df["observed_order"] = math.nan
     for (_, _), group in df.groupby(["case", "quantity"]):
         finest = group.loc[group.dx_m.idxmin(), "value"]
-        df.loc[group.index, "error_vs_finest"] = [_relative(v, finest) for v in group.value]
+        df.loc[group.index, "error_vs_finest"] = [relative_difference(v, finest) for v in group.value]
         df.loc[group.index, "observed_order"] = observed_order(group.dx_m, group.value)
     return df.sort_values(["case", "quantity", "dx_m"], ascending=[True, True, False],
                           ignore_index=True)

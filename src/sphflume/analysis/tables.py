@@ -80,7 +80,8 @@ def load_summaries(paths) -> list[dict]:
     return out
 
 
-def _get(d: dict | None, *keys):
+def summary_value(d: dict | None, *keys):
+    """d[k1][k2]... of a nested summary, None where a key is missing."""
     for k in keys:
         if not isinstance(d, dict) or k not in d:
             return None
@@ -92,7 +93,8 @@ def _num(v) -> float:
     return float("nan") if v is None else float(v)
 
 
-def _rel(ours, paper) -> float:
+def relative_difference(ours, paper) -> float:
+    """ours / paper - 1; NaN where either is missing or not finite, or paper is 0."""
     ours, paper = _num(ours), _num(paper)
     if not (math.isfinite(ours) and math.isfinite(paper)) or paper == 0:
         return float("nan")
@@ -107,7 +109,7 @@ def _run_columns(s: dict) -> dict:
 
 
 def _in_series(s: dict, series: str) -> bool:
-    return series in (_get(s, "case", "series") or [])
+    return series in (summary_value(s, "case", "series") or [])
 
 
 def _paper_rows(df: pd.DataFrame, series: str, d: float, H: float) -> pd.DataFrame:
@@ -118,7 +120,7 @@ def _paper_rows(df: pd.DataFrame, series: str, d: float, H: float) -> pd.DataFra
 def _sorted(summaries: list[dict], series: str) -> list[dict]:
     key = "d_m" if series == "depth" else "H_m"
     return sorted((s for s in summaries if _in_series(s, series)),
-                  key=lambda s: (_get(s, "case", key), _get(s, "case", "id")))
+                  key=lambda s: (summary_value(s, "case", key), summary_value(s, "case", "id")))
 
 
 def force_maxima_table(summaries: list[dict], series: str, *, signal: str = "raw",
@@ -133,8 +135,8 @@ def force_maxima_table(summaries: list[dict], series: str, *, signal: str = "raw
     rows = []
     for s in _sorted(summaries, series):
         c = s["case"]
-        block = _get(s, "maxima", signal, force) or {}
-        alt = _get(s, "maxima", other, force) or {}
+        block = summary_value(s, "maxima", signal, force) or {}
+        alt = summary_value(s, "maxima", other, force) or {}
         prow = _paper_rows(paper, series, c["d_m"], c["H_m"]).set_index("maximum")
         names = [m for m in ("first", "second", "single") if m in block or m in prow.index]
         for m in names:
@@ -146,8 +148,8 @@ def force_maxima_table(summaries: list[dict], series: str, *, signal: str = "raw
             for stat in ("mean_N", "std_N", "max_N", "min_N"):
                 row[f"paper_{stat}"] = prow.loc[m, stat] if m in prow.index else None
             for stat in ("mean_N", "max_N", "min_N"):
-                row[f"rel_diff_{stat[:-2]}"] = _rel(row[f"ours_{stat}"], row[f"paper_{stat}"])
-            row[f"{other}_mean_N"] = _get(alt, m, "mean_N")
+                row[f"rel_diff_{stat[:-2]}"] = relative_difference(row[f"ours_{stat}"], row[f"paper_{stat}"])
+            row[f"{other}_mean_N"] = summary_value(alt, m, "mean_N")
             row.update(_run_columns(s))
             rows.append(row)
     return pd.DataFrame(rows)
@@ -165,30 +167,30 @@ def fmax_formula_table(summaries: list[dict], series: str, *, paper_dir=None) ->
         emp = s.get("empirical", {}) or {}
         formula = None if p is None else p["formula"]
         key = {"goda1974": "goda", "goda_takahashi1994": "takahashi"}.get(formula)
-        fmax_raw = _get(s, "maxima", "raw", "total", "fmax", "max_N")
-        fmax_dyn = _get(s, "maxima", "raw", "minus_hydrostatic", "fmax", "max_N")
+        fmax_raw = summary_value(s, "maxima", "raw", "total", "fmax", "max_N")
+        fmax_dyn = summary_value(s, "maxima", "raw", "minus_hydrostatic", "fmax", "max_N")
         row = {
             "case": c["id"], "d_m": c["d_m"], "H_m": c["H_m"],
             "sph_fmax_N": fmax_raw,
-            "sph_fmax_lowpass_N": _get(s, "maxima", "lowpass", "total", "fmax", "max_N"),
+            "sph_fmax_lowpass_N": summary_value(s, "maxima", "lowpass", "total", "fmax", "max_N"),
             "sph_fmax_minus_hs_N": fmax_dyn,
             "hydrostatic_N": s.get("hydrostatic_force_N"),
             "paper_sph_fmax_N": None if p is None else p["fmax_sphyce_N"],
-            "rel_diff_sph": _rel(fmax_raw, None if p is None else p["fmax_sphyce_N"]),
-            "goda_wave_N": _get(emp, "goda", "wave_force_N"),
-            "goda_total_N": _get(emp, "goda", "total_force_N"),
-            "takahashi_wave_N": _get(emp, "takahashi", "wave_force_N"),
-            "takahashi_total_N": _get(emp, "takahashi", "total_force_N"),
+            "rel_diff_sph": relative_difference(fmax_raw, None if p is None else p["fmax_sphyce_N"]),
+            "goda_wave_N": summary_value(emp, "goda", "wave_force_N"),
+            "goda_total_N": summary_value(emp, "goda", "total_force_N"),
+            "takahashi_wave_N": summary_value(emp, "takahashi", "wave_force_N"),
+            "takahashi_total_N": summary_value(emp, "takahashi", "total_force_N"),
             "paper_formula": formula,
             "paper_formula_N": None if p is None or pd.isna(p["fmax_formula_N"])
             else p["fmax_formula_N"],
         }
-        ours_formula = None if key is None else _get(emp, key, "wave_force_N")
+        ours_formula = None if key is None else summary_value(emp, key, "wave_force_N")
         row["ours_formula_wave_N"] = ours_formula
-        row["rel_diff_formula"] = _rel(ours_formula, row["paper_formula_N"])
-        total = None if key is None else _get(emp, key, "total_force_N")
-        row["sph_total_over_formula_total"] = _rel(fmax_raw, total) + 1.0
-        row["sph_dyn_over_formula_wave"] = _rel(fmax_dyn, ours_formula) + 1.0
+        row["rel_diff_formula"] = relative_difference(ours_formula, row["paper_formula_N"])
+        total = None if key is None else summary_value(emp, key, "total_force_N")
+        row["sph_total_over_formula_total"] = relative_difference(fmax_raw, total) + 1.0
+        row["sph_dyn_over_formula_wave"] = relative_difference(fmax_dyn, ours_formula) + 1.0
         row.update(_run_columns(s))
         rows.append(row)
     return pd.DataFrame(rows)
@@ -199,7 +201,7 @@ def regimes_table(summaries: list[dict], *, paper_dir=None) -> pd.DataFrame:
     paper's regime for the case (``;``-joined when the paper names it in both series)."""
     paper = paper_tables.load_regimes(paper_dir)
     rows = []
-    for s in sorted(summaries, key=lambda s: (_get(s, "case", "d_m"), _get(s, "case", "H_m"))):
+    for s in sorted(summaries, key=lambda s: (summary_value(s, "case", "d_m"), summary_value(s, "case", "H_m"))):
         c, r = s["case"], s.get("regime", {}) or {}
         match = paper[np.isclose(paper["d_m"], c["d_m"], atol=1e-6)
                       & np.isclose(paper["H_m"], c["H_m"], atol=1e-6)]
@@ -223,14 +225,14 @@ def regimes_table(summaries: list[dict], *, paper_dir=None) -> pd.DataFrame:
 def reflection_table(summaries: list[dict]) -> pd.DataFrame:
     """Per case: target H, incident and reflected heights, Kr, method, gauges, spacing check."""
     rows = []
-    for s in sorted(summaries, key=lambda s: (_get(s, "case", "d_m"), _get(s, "case", "H_m"))):
+    for s in sorted(summaries, key=lambda s: (summary_value(s, "case", "d_m"), summary_value(s, "case", "H_m"))):
         c, r = s["case"], s.get("reflection", {}) or {}
         hi = r.get("incident_height_m")
         rows.append({
             "case": c["id"], "d_m": c["d_m"], "H_m": c["H_m"],
             "incident_height_m": hi, "reflected_height_m": r.get("reflected_height_m"),
             "Kr": r.get("reflection_coefficient"),
-            "incident_over_target": _rel(hi, c["H_m"]) + 1.0,
+            "incident_over_target": relative_difference(hi, c["H_m"]) + 1.0,
             "method": r.get("method"), "gauges": ";".join(r.get("gauges", []) or []),
             "spacing_ok": r.get("spacing_ok"), "note": r.get("note") or "",
         })
