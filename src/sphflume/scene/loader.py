@@ -860,13 +860,8 @@ def _resolve_panel(n, raw, name, walls, dx, errors) -> ForcePanel | None:
     fewest = math.ceil(length / dx - 1e-9)
     most = math.ceil(length / dx * PANEL_PROBES_PER_DX)
     if n_probes is None:
-        spacing = dx if spacing is None else float(spacing)
-        finest = dx / PANEL_PROBES_PER_DX
-        if not finest <= spacing <= dx * (1 + 1e-9):
-            what = (f"larger than dx = {dx:g} m" if spacing > dx else
-                    f"smaller than dx/{PANEL_PROBES_PER_DX} = {finest:g} m")
-            errors.append(f"{where}.spacing: {spacing:g} m is {what} (allowed: dx/"
-                          f"{PANEL_PROBES_PER_DX} <= spacing <= dx)")
+        spacing = _probe_spacing(spacing, dx, where, errors)
+        if spacing is None:
             return None
         n_probes = max(1, math.ceil(length / spacing - 1e-9))
     elif not fewest <= n_probes <= max(1, most):
@@ -878,6 +873,20 @@ def _resolve_panel(n, raw, name, walls, dx, errors) -> ForcePanel | None:
     offset = dx if offset is None else float(offset)
     return ForcePanel(name=name, start=start, end=end, n_probes=int(n_probes), offset=offset,
                       normal=(float(normal[0]), float(normal[1])), wall=wall.name)
+
+
+def _probe_spacing(raw_spacing, dx: float, where: str, errors) -> float | None:
+    """Probe spacing along a panel or a block face (default dx), or None with an error when it
+    is outside dx / PANEL_PROBES_PER_DX .. dx."""
+    spacing = dx if raw_spacing is None else float(raw_spacing)
+    finest = dx / PANEL_PROBES_PER_DX
+    if not finest <= spacing <= dx * (1 + 1e-9):
+        what = (f"larger than dx = {dx:g} m" if spacing > dx else
+                f"smaller than dx/{PANEL_PROBES_PER_DX} = {finest:g} m")
+        errors.append(f"{where}.spacing: {spacing:g} m is {what} (allowed: dx/"
+                      f"{PANEL_PROBES_PER_DX} <= spacing <= dx)")
+        return None
+    return spacing
 
 
 # --- blocks ---------------------------------------------------------------------------------
@@ -896,16 +905,8 @@ def _resolve_blocks(raw_blocks, dx, h, errors, notes) -> tuple[Block, ...]:
                               f"(allowed: >= dx; a thinner block has no wall particles across "
                               f"it)")
                 bad = True
-        spacing = raw.get("spacing")
-        spacing = dx if spacing is None else float(spacing)
-        finest = dx / PANEL_PROBES_PER_DX
-        if not finest <= spacing <= dx * (1 + 1e-9):
-            what = (f"larger than dx = {dx:g} m" if spacing > dx else
-                    f"smaller than dx/{PANEL_PROBES_PER_DX} = {finest:g} m")
-            errors.append(f"{where}.spacing: {spacing:g} m is {what} (allowed: dx/"
-                          f"{PANEL_PROBES_PER_DX} <= spacing <= dx)")
-            bad = True
-        if bad:
+        spacing = _probe_spacing(raw.get("spacing"), dx, where, errors)
+        if bad or spacing is None:
             continue
         offset = raw.get("offset")
         dry = set(raw.get("dry_faces", []))
