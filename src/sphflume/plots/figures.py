@@ -289,51 +289,58 @@ def _paper_series(series, paper_dir=None):
 
 
 def maxima_vs(summary_paths, out, *, variable, series, title, missing=(), paper_dir=None):
-    """Figs 4, 13: mean +- std (thick bar) and min-max (thin line) of the 1st and 2nd force
-    maxima (total force, raw; single maxima in the 1st panel as diamonds) against d or H, with
-    the paper's Table 1/3 values (open markers, slightly offset)."""
+    """Figs 4, 13: the 1st and 2nd force maxima (total force) against d or H.
+
+    Top row, the comparison with the paper: maxima of the low-passed force (the config's
+    ``lowpass_hz``), mean +- std (thick bar), min-max (thin line); single maxima (waves with no
+    2nd maximum) as diamonds in the 1st panel; the paper's Table 1/3 values as open black
+    markers (mean +- std, min and max as ticks), slightly offset. Bottom row: the same
+    statistics of the raw force (every sample), whose maxima include the short impact spikes
+    that a coarse SPH lattice overshoots; the paper's values again for scale.
+    """
     key = "d_m" if variable == "d" else "H_m"
     summaries = _summaries(summary_paths)
     paper = _paper_series(series, paper_dir)
-    fig, axes = style.figure(1, 2, height=3.2, sharey=True)
+    fig, axes = style.figure(2, 2, height=5.6, sharex=True)
     xs = [s["case"][key] for s in summaries] + list(paper[key])
     span = (max(xs) - min(xs)) if len(xs) > 1 else 0.1
     off = 0.012 * (span or 0.1)
-    for ax, which in zip(axes, ("first", "second")):
-        names = (which, "single") if which == "first" else (which,)
-        for name in names:
-            marker = "D" if name == "single" else ("^" if name == "first" else "o")
-            for sig, color, dx_ in (("raw", style.OURS, 0.0), ("lowpass", style.OURS_ALT, off)):
+    rows = (("lowpass", style.OURS, "low-passed force"), ("raw", style.OURS_ALT, "raw force"))
+    for r, (sig, color, sig_text) in enumerate(rows):
+        for c, which in enumerate(("first", "second")):
+            ax = axes[r, c]
+            names = (which, "single") if which == "first" else (which,)
+            for name in names:
+                marker = "D" if name == "single" else ("^" if name == "first" else "o")
                 pts = []
                 for s in summaries:
                     b = s.get("maxima", {}).get(sig, {}).get("total", {}).get(name)
                     if b:
                         pts.append((s["case"][key], b["mean_N"], b.get("std_N") or 0.0,
                                     b["min_N"], b["max_N"]))
-                if not pts:
-                    continue
-                x, m, sd, lo, hi = (np.array(v, dtype=float) for v in zip(*sorted(pts)))
-                x = x + dx_
-                if sig == "raw":
+                if pts:
+                    x, m, sd, lo, hi = (np.array(v, dtype=float) for v in zip(*sorted(pts)))
                     ax.vlines(x, lo, hi, color=color, lw=0.8, alpha=0.6)
-                    ax.errorbar(x, m, yerr=np.nan_to_num(sd), fmt=marker + "-", color=color,
-                                lw=1.0, elinewidth=2.2, capsize=0,
-                                label=f"SPH {name} (raw): mean ± std, min–max")
-                else:
-                    ax.plot(x, m, marker, color=color, ms=3.5, mfc="none",
-                            label=f"SPH {name} (low-pass mean)")
-            p = paper[paper["maximum"] == name].sort_values(key)
-            if len(p):
-                ax.errorbar(p[key] - off, p["mean_N"], yerr=p["std_N"], fmt=marker,
-                            mfc="white", color=style.PAPER, lw=0.8, capsize=2, ls=":",
-                            label=f"paper {name}: mean ± std")
-                ax.plot(p[key] - off, p["max_N"], "_", color=style.PAPER, ms=6)
-                ax.plot(p[key] - off, p["min_N"], "_", color=style.PAPER, ms=6)
-        ax.set_title({"first": "1st maximum (single maxima: diamonds)",
-                      "second": "2nd maximum"}[which])
-        ax.set_xlabel("still-water depth d (m)" if variable == "d" else "wave height H (m)")
-        ax.legend(loc="upper left", fontsize=6.5)
-    axes[0].set_ylabel("wall force F (N/m), total")
+                    ax.errorbar(x, m, yerr=np.nan_to_num(sd), fmt=marker + ("" if name == "single"
+                                                                             else "-"),
+                                color=color, lw=1.0, elinewidth=2.2, capsize=0, ms=4,
+                                label=f"SPH {name}: mean ± std, min–max")
+                p = paper[paper["maximum"] == name].sort_values(key)
+                if len(p):
+                    ax.errorbar(p[key] - off, p["mean_N"], yerr=p["std_N"], fmt=marker,
+                                mfc="white", color=style.PAPER, lw=0.8, capsize=2, ls=":",
+                                label=f"paper {name}: mean ± std, min/max")
+                    ax.plot(p[key] - off, p["max_N"], "_", color=style.PAPER, ms=6)
+                    ax.plot(p[key] - off, p["min_N"], "_", color=style.PAPER, ms=6)
+            ax.set_title(f"{'1st' if which == 'first' else '2nd'} maximum, {sig_text}"
+                         + (" (single maxima: diamonds)" if which == "first" else ""),
+                         fontsize=8)
+            if r == 1:
+                ax.set_xlabel("still-water depth d (m)" if variable == "d"
+                              else "wave height H (m)")
+            if c == 0:
+                ax.set_ylabel("wall force F (N/m), total")
+            ax.legend(loc="upper left", fontsize=6.5)
     fig.suptitle(title)
     style.note(fig, style.missing_note(missing) or
                ("no case of this series in the run" if not summaries else None))
