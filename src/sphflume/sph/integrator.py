@@ -44,3 +44,13 @@ def first_nonfinite(n, x, z, u, w, rho):
                 and math.isfinite(w[i]) and math.isfinite(rho[i]) and rho[i] > 0.0):
             return i
     return -1
+
+
+@njit(cache=True)
+def count_outside(n, values, lo, hi):
+    """How many of the first n values lie outside [lo, hi] (density limits)."""
+    count = 0
+    for i in range(n):
+        if values[i] < lo or values[i] > hi:
+            count += 1
+    return count

@@ -95,12 +95,21 @@ def counting_sort(cell, n_cells, order, cell_start):
 
 
 @njit(cache=True, parallel=True)
-def permute_inplace(values, order, scratch):
-    """values[:] = values[order] using a scratch array of the same size and dtype."""
-    for i in prange(values.size):
-        scratch[i] = values[order[i]]
-    for i in prange(values.size):
-        values[i] = scratch[i]
+def permute_particles(order, fields, scratch, ids, scratch_ids):
+    """Each row of ``fields`` (k x n, float) and of ``ids`` (m x n, int) permuted in place,
+    row[:] = row[order], through scratch arrays of the same shapes: one call for all
+    per-particle arrays of a sort, threads over rows (one parallel region per array)."""
+    n = order.size
+    for k in prange(fields.shape[0]):
+        for i in range(n):
+            scratch[k, i] = fields[k, order[i]]
+        for i in range(n):
+            fields[k, i] = scratch[k, i]
+    for k in prange(ids.shape[0]):
+        for i in range(n):
+            scratch_ids[k, i] = ids[k, order[i]]
+        for i in range(n):
+            ids[k, i] = scratch_ids[k, i]
 
 
 @njit(cache=True, inline="always")

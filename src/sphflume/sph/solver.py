@@ -106,21 +106,32 @@ class Solver:
                  motions: dict[int, WallMotion] | None = None, threads: int | None = None,
                  fluid_u=None, fluid_w=None, time: float = 0.0, fluid_tau=None):
         self.params = params
+        # derived constants, computed once (properties of params otherwise)
+        self._h = params.smoothing_length
+        self._c0 = params.ref_sound_speed
+        self._stiffness = params.stiffness
         if threads is not None:
             numba.set_num_threads(int(threads))
         self.threads = numba.get_num_threads()
         n = int(np.asarray(fluid_x).size)
         if n == 0:
             raise ValueError("no fluid particles")
-        f8 = lambda a: np.ascontiguousarray(np.asarray(a, dtype=np.float64)).copy()  # noqa: E731
-        self.x, self.z = f8(fluid_x), f8(fluid_z)
-        self.u = f8(fluid_u) if fluid_u is not None else np.zeros(n)
-        self.w = f8(fluid_w) if fluid_w is not None else np.zeros(n)
-        self.rho, self.mass = f8(fluid_rho), f8(fluid_mass)
-        self.tau_xx, self.tau_xz, self.tau_zz = np.zeros(n), np.zeros(n), np.zeros(n)
+        # the per-particle state lives in the rows of one array (FLUID_FIELDS order), so that a
+        # sort permutes it in one call; self.x etc. are views of the rows
+        self._fluid = np.zeros((len(self.FLUID_FIELDS), n))
+        for name, row in zip(self.FLUID_FIELDS, self._fluid):
+            setattr(self, name, row)
+        self.x[:], self.z[:] = fluid_x, fluid_z
+        if fluid_u is not None:
+            self.u[:] = fluid_u
+        if fluid_w is not None:
+            self.w[:] = fluid_w
+        self.rho[:], self.mass[:] = fluid_rho, fluid_mass
         if fluid_tau is not None:  # SPS stress (xx, xz, zz) of a state carried over (splitting)
-            self.tau_xx, self.tau_xz, self.tau_zz = (f8(t) for t in fluid_tau)
-        self.particle_id = np.arange(n, dtype=np.int64)
+            self.tau_xx[:], self.tau_xz[:], self.tau_zz[:] = fluid_tau
+        self._ids = np.zeros((2, n), dtype=np.int64)
+        self.particle_id, self.cell = self._ids[0], self._ids[1]
+        self.particle_id[:] = np.arange(n)
         self.active = np.ones(n, dtype=np.bool_)
         self.n = n
         self.n_active = n
@@ -135,7 +146,8 @@ class Solver:
         self.wall_u, self.wall_w = np.zeros(walls.size), np.zeros(walls.size)
         self.wall_mass = params.rest_density * params.dx * float(np.mean(walls.spacing)) if walls.size else 0.0
         self.motions = dict(motions or {})
-        self._group_index = {g: np.flatnonzero(walls.group == g) for g in self.motions}
+        self._group_index = {g: _index_or_slice(np.flatnonzero(walls.group == g))
+                             for g in self.motions}
         # grid
         x_min, x_max, z_min, z_max = domain
         self.domain = (float(x_min), float(x_max), float(z_min), float(z_max))
@@ -156,12 +168,13 @@ class Solver:
         self.xsph_u, self.xsph_w = np.zeros(n), np.zeros(n)
         self.adv_u, self.adv_w = np.zeros(n), np.zeros(n)
         self.visc_max = np.zeros(n)
-        self.cell = np.zeros(n, dtype=np.int64)
         self.order = np.zeros(n, dtype=np.int64)
         self.cell_start = np.zeros(g.n_cells + 1, dtype=np.int64)
-        self._scratch_f = np.zeros(n)
-        self._scratch_i = np.zeros(n, dtype=np.int64)
-        self._y0 = {k: np.zeros(n) for k in ("x", "z", "u", "w", "rho")}
+        self._scratch_fluid = np.zeros_like(self._fluid)
+        self._scratch_ids = np.zeros_like(self._ids)
+        # start-of-step copy of x, z, u, w, rho (the first rows of _fluid)
+        self._y0_rows = np.zeros((5, n))
+        self._y0 = dict(zip(("x", "z", "u", "w", "rho"), self._y0_rows))
         self.w_cell = np.zeros(walls.size, dtype=np.int64)
         self.w_order = np.zeros(walls.size, dtype=np.int64)
         self.w_cell_start = np.zeros(g.n_cells + 1, dtype=np.int64)
@@ -185,7 +198,7 @@ class Solver:
         if idx.size == 0:
             raise ValueError(f"no wall particles in group {group}")
         self.motions[group] = motion
-        self._group_index[group] = idx
+        self._group_index[group] = _index_or_slice(idx)
 
     # ------------------------------------------------------------------ structure
     def _check_inside_domain_at_start(self):
@@ -205,11 +218,8 @@ class Solver:
         if newly_out.any():
             self._escape(np.flatnonzero(newly_out), reason="left the domain")
         self.n_active = neighbours.counting_sort(self.cell, g.n_cells, self.order, self.cell_start)
-        order = self.order
-        for name in self.FLUID_FIELDS:
-            neighbours.permute_inplace(getattr(self, name), order, self._scratch_f)
-        neighbours.permute_inplace(self.particle_id, order, self._scratch_i)
-        neighbours.permute_inplace(self.cell, order, self._scratch_i)
+        neighbours.permute_particles(self.order, self._fluid, self._scratch_fluid, self._ids,
+                                     self._scratch_ids)
         self.active[:] = False
         self.active[: self.n_active] = True
         if self.n - self.n_active != self.escaped_total:
@@ -257,9 +267,10 @@ class Solver:
     def _rates(self):
         prm = self.params
         n = self.n_active
-        h = prm.smoothing_length
+        h = self._h
+        c0 = self._c0
         g = self.grid
-        eos.update_pressure(n, self.rho, prm.rest_density, prm.stiffness, prm.ref_sound_speed,
+        eos.update_pressure(n, self.rho, prm.rest_density, self._stiffness, c0,
                             self.p, self.c)
         equations.particle_terms(n, self.rho, self.mass, self.p, self.tau_xx, self.tau_xz,
                                  self.tau_zz, self.p_over_rho2, self.volume, self.txx_r2,
@@ -269,7 +280,7 @@ class Solver:
             self.volume, self.txx_r2, self.txz_r2, self.tzz_r2, self.cell, self.cell_start,
             g.nx, g.nz,
             h, prm.laminar_viscosity, prm.artificial_alpha, prm.xsph_epsilon, prm.sps,
-            prm.density_diffusion, prm.ref_sound_speed, prm.rest_density, prm.gravity,
+            prm.density_diffusion, c0, prm.rest_density, prm.gravity,
             self.drho_dt, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz, self.m_zz,
             self.dudx, self.dudz, self.dwdx, self.dwdz,
             self.xsph_u, self.xsph_w, self.visc_max)
@@ -278,7 +289,7 @@ class Solver:
             self.wall_x, self.wall_z, self.wall_u, self.wall_w, self.walls.normal_x,
             self.walls.normal_z, self.walls.spacing, self._wall_ghost_weight, self.w_order,
             self.w_cell_start, g.nx, g.nz, g.x_min, g.z_min, g.size,
-            h, prm.laminar_viscosity, self.wall_mass, prm.rest_density, prm.ref_sound_speed,
+            h, prm.laminar_viscosity, self.wall_mass, prm.rest_density, c0,
             prm.sound_speed_coef / 10.0, prm.gravity, prm.still_water_level,
             prm.still_water_depth, prm.barrier_range_dx * prm.dx, self._ghost_table,
             prm.kernel_correction, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz,
@@ -299,7 +310,7 @@ class Solver:
         (Monaghan & Kos 1999)."""
         prm = self.params
         dt_f, dt_cv = equations.acceleration_magnitude_min_dt(
-            self.n_active, self.ax, self.az, self.c, self.visc_max, prm.smoothing_length)
+            self.n_active, self.ax, self.az, self.c, self.visc_max, self._h)
         return prm.cfl * min(dt_f, dt_cv)
 
     def neighbour_pairs(self) -> int:
@@ -324,8 +335,7 @@ class Solver:
             self.rho[: self.n_active] = self._shepard_out[: self.n_active]
         n = self.n_active
         y0 = self._y0
-        for k in y0:
-            y0[k][:n] = getattr(self, k)[:n]
+        self._y0_rows[:, :n] = self._fluid[:5, :n]
         # predictor: rates at t_n
         self._set_walls(self.time)
         adv_u, adv_w = self._rates()
@@ -366,9 +376,9 @@ class Solver:
         n = self.n_active
         prm = self.params
         lo, hi = prm.density_limits
-        out = np.flatnonzero((self.rho[:n] < lo * prm.rest_density)
-                             | (self.rho[:n] > hi * prm.rest_density))
-        if out.size:
+        if integrator.count_outside(n, self.rho, lo * prm.rest_density, hi * prm.rest_density):
+            out = np.flatnonzero((self.rho[:n] < lo * prm.rest_density)
+                                 | (self.rho[:n] > hi * prm.rest_density))
             # as DualSPHysics does with its density limits: the particle is taken out of the
             # interactions, counted as escaped (the escape limit applies), never dropped silently
             self._escape(out, reason=f"left the density range [{lo:g}, {hi:g}] rho0")
@@ -451,6 +461,13 @@ class Solver:
 
     def total_mass(self) -> float:
         return float(self.mass.sum())
+
+
+def _index_or_slice(idx: np.ndarray):
+    """A slice for a contiguous run of indices (views, no fancy-indexing cost), else idx."""
+    if idx.size and idx[-1] - idx[0] == idx.size - 1:
+        return slice(int(idx[0]), int(idx[-1]) + 1)
+    return idx
 
 
 @numba.njit(cache=True, parallel=True)

@@ -255,12 +255,27 @@ class PistonPaddle:
         return float(np.sum(self._displacement_amplitudes)) + abs(self.second_order_amplitude)
 
     def _linear_terms(self, t: float):
-        """(sum X sin, sum X omega cos, sum a cos) of the linear components at time t."""
-        arg = self._omegas * t + self._phases
-        sin, cos = np.sin(arg), np.cos(arg)
-        x = float(self._displacement_amplitudes @ sin)
-        u = float((self._displacement_amplitudes * self._omegas) @ cos)
-        eta = float(self._elevation_amplitudes @ cos)
+        """(sum X sin, sum X omega cos, sum a cos) of the linear components at time t.
+
+        Plain floats (a solver stage asks for the motion several times at one t, and numpy's
+        per-call cost on arrays of a few components is 20 us); the last result is kept."""
+        cached = self.__dict__.get("_linear_cache")
+        if cached is not None and cached[0] == t:
+            return cached[1]
+        components = self.__dict__.get("_components")
+        if components is None:
+            components = tuple(zip(self._omegas.tolist(), self._phases.tolist(),
+                                   self._displacement_amplitudes.tolist(),
+                                   self._elevation_amplitudes.tolist()))
+            self.__dict__["_components"] = components
+        x = u = eta = 0.0
+        for omega, phase, amp_x, amp_eta in components:
+            arg = omega * t + phase
+            sin, cos = math.sin(arg), math.cos(arg)
+            x += amp_x * sin
+            u += amp_x * omega * cos
+            eta += amp_eta * cos
+        self.__dict__["_linear_cache"] = (t, (x, u, eta))
         return x, u, eta
 
     def target_displacement(self, t: float) -> float:
