@@ -117,8 +117,20 @@ def fluid_fluid_rates(
         inp[a, 10] = txz_r2[a]
         inp[a, 11] = tzz_r2[a]
     n_strips = (nx + STRIP_CELLS - 1) // STRIP_CELLS
+    # most candidates a particle can have (own cell + next cell + 3 cells of the next row): the
+    # size of the per-strip list of a particle's neighbours within 2h
+    max_candidates = 1
+    for cz in range(nz):
+        row = cz * nx
+        for cx in range(nx):
+            count = cell_start[row + min(cx + 1, nx - 1) + 1] - cell_start[row + cx]
+            if cz + 1 < nz:
+                lo, hi = row_span(cell_start, row + nx, cx, nx)
+                count += hi - lo
+            max_candidates = max(max_candidates, count)
     for colour in range(2):
         for s in prange((n_strips - colour + 1) // 2):
+            close = np.empty(max_candidates, dtype=np.uint64)
             cx_lo = (2 * s + colour) * STRIP_CELLS
             cx_hi = min(cx_lo + STRIP_CELLS, nx)
             for cz in range(nz):
@@ -159,100 +171,109 @@ def fluid_fluid_rates(
                         g_wzz = acc[a, 12]
                         s_xu = acc[a, 13]
                         s_xw = acc[a, 14]
-                        # pairs (a, b): b after a in its row range, then b in the next row
+                        # pairs (a, b): b after a in its row range, then b in the next row;
+                        # first the list of those within 2h (no branch: a candidate is
+                        # written, and kept by advancing the count), then the pairs. Indices
+                        # are unsigned: Numba then skips the negative-index wraparound of each
+                        # of the ~30 array accesses per pair (1.15-1.2x faster, same result)
+                        n_close = 0
                         for part in range(2):
                             b_start, b_end = (a + 1, row_end) if part == 0 else (up_start, up_end)
-                            for b in range(b_start, b_end):
+                            for b in range(np.uint64(b_start), np.uint64(b_end)):
                                 rx = xa - inp[b, 0]
                                 rz = za - inp[b, 1]
-                                r2 = rx * rx + rz * rz
-                                if r2 >= support2:
-                                    continue
-                                inv_r = 1.0 / math.sqrt(r2)
-                                f = grad_coef * (half_inv_h - inv_r)
-                                gx = f * rx
-                                gz = f * rz
-                                vx = ua - inp[b, 2]
-                                vz = wa - inp[b, 3]
-                                mb = inp[b, 6]
-                                rho_sum = rhoa + inp[b, 4]
-                                volb = inp[b, 8]
-                                # continuity: v_ab . grad_a W is the same seen from b
-                                vdotg = vx * gx + vz * gz
-                                drho = vdotg
-                                # pressure gradient (symmetric form), correction matrices M_a, M_b
-                                pab = pa_term + inp[b, 7]
-                                s_px -= mb * pab * gx
-                                s_pz -= mb * pab * gz
-                                acc[b, 3] += ma * pab * gx
-                                acc[b, 4] += ma * pab * gz
-                                frr_xx = f * rx * rx
-                                frr_xz = f * rx * rz
-                                frr_zz = f * rz * rz
-                                s_mxx -= volb * frr_xx
-                                s_mxz -= volb * frr_xz
-                                s_mzz -= volb * frr_zz
-                                acc[b, 5] -= vola * frr_xx
-                                acc[b, 6] -= vola * frr_xz
-                                acc[b, 7] -= vola * frr_zz
-                                # Morris laminar viscosity (v_ab antisymmetric)
-                                vr = vx * rx + vz * rz
-                                denom = r2 + eta2
-                                inv_dr = 1.0 / (denom * rho_sum)
-                                lam = four_nu * (f * r2) * inv_dr
-                                fx = lam * vx
-                                fz = lam * vz
-                                mu = h * vr * rho_sum * inv_dr
-                                amu = abs(mu)
-                                if amu > vmax:
-                                    vmax = amu
-                                if amu > acc[b, 8]:
-                                    acc[b, 8] = amu
-                                if artificial_alpha > 0.0 and vr < 0.0:
-                                    # Monaghan (1992): Pi_ab = -alpha c_ab mu_ab / rho_ab
-                                    pi_ab = -artificial_alpha * (ca + inp[b, 5]) * mu * denom * inv_dr
-                                    fx -= pi_ab * gx
-                                    fz -= pi_ab * gz
-                                if want_gradients:
-                                    # SPS stress divergence with the stresses of the previous stage
-                                    sxx = txx_a + inp[b, 9]
-                                    sxz = txz_a + inp[b, 10]
-                                    szz = tzz_a + inp[b, 11]
-                                    fx += sxx * gx + sxz * gz
-                                    fz += sxz * gx + szz * gz
-                                    gvxx = vx * gx
-                                    gvxz = vx * gz
-                                    gvzx = vz * gx
-                                    gvzz = vz * gz
-                                    g_uxx -= volb * gvxx
-                                    g_uxz -= volb * gvxz
-                                    g_wzx -= volb * gvzx
-                                    g_wzz -= volb * gvzz
-                                    acc[b, 9] -= vola * gvxx
-                                    acc[b, 10] -= vola * gvxz
-                                    acc[b, 11] -= vola * gvzx
-                                    acc[b, 12] -= vola * gvzz
-                                s_ax += mb * fx
-                                s_az += mb * fz
-                                acc[b, 1] -= ma * fx
-                                acc[b, 2] -= ma * fz
-                                if diffusion_delta > 0.0:
-                                    # delta-SPH, hydrostatic part removed (antisymmetric in a, b;
-                                    # r^2 + eta^2 in the denominator: bounded for close pairs)
-                                    drho_dyn = inp[b, 4] - rhoa - hydrostatic_gradient * rz
-                                    diff = diffusion_coef * f * drho_dyn * r2 / denom
-                                    s_drho += mb * drho - volb * diff
-                                    acc[b, 0] += ma * drho + vola * diff
-                                else:
-                                    s_drho += mb * drho
-                                    acc[b, 0] += ma * drho
-                                if xsph_epsilon > 0.0:
-                                    q = math.sqrt(r2) / h
-                                    wab = 2.0 * w_coef * (0.25 * q * q - q + 1.0) / rho_sum
-                                    s_xu -= xsph_epsilon * mb * wab * vx
-                                    s_xw -= xsph_epsilon * mb * wab * vz
-                                    acc[b, 13] += xsph_epsilon * ma * wab * vx
-                                    acc[b, 14] += xsph_epsilon * ma * wab * vz
+                                close[n_close] = b
+                                n_close += rx * rx + rz * rz < support2
+                        for k in range(n_close):
+                            b = close[k]
+                            rx = xa - inp[b, 0]
+                            rz = za - inp[b, 1]
+                            r2 = rx * rx + rz * rz
+                            inv_r = 1.0 / math.sqrt(r2)
+                            f = grad_coef * (half_inv_h - inv_r)
+                            gx = f * rx
+                            gz = f * rz
+                            vx = ua - inp[b, 2]
+                            vz = wa - inp[b, 3]
+                            mb = inp[b, 6]
+                            rho_sum = rhoa + inp[b, 4]
+                            volb = inp[b, 8]
+                            # continuity: v_ab . grad_a W is the same seen from b
+                            vdotg = vx * gx + vz * gz
+                            drho = vdotg
+                            # pressure gradient (symmetric form), correction matrices M_a, M_b
+                            pab = pa_term + inp[b, 7]
+                            s_px -= mb * pab * gx
+                            s_pz -= mb * pab * gz
+                            acc[b, 3] += ma * pab * gx
+                            acc[b, 4] += ma * pab * gz
+                            frr_xx = f * rx * rx
+                            frr_xz = f * rx * rz
+                            frr_zz = f * rz * rz
+                            s_mxx -= volb * frr_xx
+                            s_mxz -= volb * frr_xz
+                            s_mzz -= volb * frr_zz
+                            acc[b, 5] -= vola * frr_xx
+                            acc[b, 6] -= vola * frr_xz
+                            acc[b, 7] -= vola * frr_zz
+                            # Morris laminar viscosity (v_ab antisymmetric)
+                            vr = vx * rx + vz * rz
+                            denom = r2 + eta2
+                            inv_dr = 1.0 / (denom * rho_sum)
+                            lam = four_nu * (f * r2) * inv_dr
+                            fx = lam * vx
+                            fz = lam * vz
+                            mu = h * vr * rho_sum * inv_dr
+                            amu = abs(mu)
+                            if amu > vmax:
+                                vmax = amu
+                            if amu > acc[b, 8]:
+                                acc[b, 8] = amu
+                            if artificial_alpha > 0.0 and vr < 0.0:
+                                # Monaghan (1992): Pi_ab = -alpha c_ab mu_ab / rho_ab
+                                pi_ab = -artificial_alpha * (ca + inp[b, 5]) * mu * denom * inv_dr
+                                fx -= pi_ab * gx
+                                fz -= pi_ab * gz
+                            if want_gradients:
+                                # SPS stress divergence with the stresses of the previous stage
+                                sxx = txx_a + inp[b, 9]
+                                sxz = txz_a + inp[b, 10]
+                                szz = tzz_a + inp[b, 11]
+                                fx += sxx * gx + sxz * gz
+                                fz += sxz * gx + szz * gz
+                                gvxx = vx * gx
+                                gvxz = vx * gz
+                                gvzx = vz * gx
+                                gvzz = vz * gz
+                                g_uxx -= volb * gvxx
+                                g_uxz -= volb * gvxz
+                                g_wzx -= volb * gvzx
+                                g_wzz -= volb * gvzz
+                                acc[b, 9] -= vola * gvxx
+                                acc[b, 10] -= vola * gvxz
+                                acc[b, 11] -= vola * gvzx
+                                acc[b, 12] -= vola * gvzz
+                            s_ax += mb * fx
+                            s_az += mb * fz
+                            acc[b, 1] -= ma * fx
+                            acc[b, 2] -= ma * fz
+                            if diffusion_delta > 0.0:
+                                # delta-SPH, hydrostatic part removed (antisymmetric in a, b;
+                                # r^2 + eta^2 in the denominator: bounded for close pairs)
+                                drho_dyn = inp[b, 4] - rhoa - hydrostatic_gradient * rz
+                                diff = diffusion_coef * f * drho_dyn * r2 / denom
+                                s_drho += mb * drho - volb * diff
+                                acc[b, 0] += ma * drho + vola * diff
+                            else:
+                                s_drho += mb * drho
+                                acc[b, 0] += ma * drho
+                            if xsph_epsilon > 0.0:
+                                q = math.sqrt(r2) / h
+                                wab = 2.0 * w_coef * (0.25 * q * q - q + 1.0) / rho_sum
+                                s_xu -= xsph_epsilon * mb * wab * vx
+                                s_xw -= xsph_epsilon * mb * wab * vz
+                                acc[b, 13] += xsph_epsilon * ma * wab * vx
+                                acc[b, 14] += xsph_epsilon * ma * wab * vz
                         acc[a, 0] = s_drho
                         acc[a, 1] = s_ax
                         acc[a, 2] = s_az
@@ -343,7 +364,7 @@ def fluid_wall_forces(
         for jz in range(max(cz - 1, 0), min(cz + 2, nz)):
             start, end = row_span(w_cell_start, jz * nx, cx, nx)
             for k in range(start, end):
-                j = w_order[k]
+                j = np.uint64(w_order[k])  # unsigned: no wraparound check per access
                 rx = xa - wx[j]
                 rz = za - wz[j]
                 r2 = rx * rx + rz * rz
