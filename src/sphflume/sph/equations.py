@@ -225,13 +225,14 @@ def fluid_fluid_rates(
                             fz = lam * vz
                             mu = h * vr * rho_sum * inv_dr
                             amu = abs(mu)
-                            if amu > vmax:
-                                vmax = amu
-                            if amu > acc[b, 8]:
-                                acc[b, 8] = amu
-                            if artificial_alpha > 0.0 and vr < 0.0:
-                                # Monaghan (1992): Pi_ab = -alpha c_ab mu_ab / rho_ab
-                                pi_ab = -artificial_alpha * (ca + inp[b, 5]) * mu * denom * inv_dr
+                            vmax = max(vmax, amu)
+                            acc[b, 8] = max(acc[b, 8], amu)
+                            if artificial_alpha > 0.0:
+                                # Monaghan (1992): Pi_ab = -alpha c_ab mu_ab / rho_ab for
+                                # approaching pairs (vr < 0), 0 otherwise; written without a
+                                # branch (its sign is random from pair to pair)
+                                pi_ab = -artificial_alpha * (ca + inp[b, 5]) * min(mu, 0.0) \
+                                    * denom * inv_dr
                                 fx -= pi_ab * gx
                                 fz -= pi_ab * gz
                             if want_gradients:
