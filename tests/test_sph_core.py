@@ -110,9 +110,12 @@ def test_still_tank_is_at_rest(settled_tank):
 
 
 @pytest.mark.xfail(strict=False, reason=(
-    "measured 3.1-4.1 % (target 3 %) at dx = 0.02 m: the profile is within 1 % at mid depth but "
-    "off by 2-3 % next to the bed (probe in the wall layer) and 3-4 % near the surface, with a "
-    "residual slow oscillation; see the issue notes"))
+    "measured 3.1-4.1 % (target 3 %) at dx = 0.02 m. Row-averaged particle pressures: the bulk "
+    "gradient is within 0.5 % of rho0 g; the bed row is 2 % low (it sits at the edge of the "
+    "dx/2 barrier, which carries part of its weight); the top four rows carry 55-95 % of the "
+    "hydrostatic gradient (the symmetric pressure term with the kernel truncated by the free "
+    "surface pushes them up), so the probe 3 rows below the surface reads +4 % against the "
+    "fitted zero-pressure level"))
 def test_still_tank_pressure_is_hydrostatic(settled_tank):
     solver, _ = settled_tank
     metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
