@@ -32,11 +32,11 @@ cases:
 resolution:              # the quick profile (a laptop, <= 30 min for all 14 cases on 2 cores);
   profile: quick         # config/paper.yaml has the paper's
   dx: 0.025              # m, particle spacing (about 2,100 particles at d = 0.326 m)
-  end_time: 13.0         # s, simulated time
+  end_time: 10.0         # s, simulated time (13 s with window [6, 13]: 5 waves, 32 min)
 
 analysis:
-  window: [6.0, 13.0]    # s, statistics window [start, end]: waves at full height at the
-                         # wall; 5.4 periods (with 3, two runs differed by a median 10-22 %)
+  window: [6.0, 10.0]    # s, statistics window [start, end]: waves at full height at the
+                         # wall; 3 periods, 2 waves per statistic (sampling noise: README)
   lowpass_hz: 10.0       # zero-phase low-pass cutoff for the filtered maxima
 
 snapshots:               # particle snapshots for Figs 6-9, 15-17 (instants of the force maxima)
