@@ -33,6 +33,7 @@ def solver_params(scene, max_escaped: int | None = None) -> SolverParams:
         kernel_correction=phy.kernel_correction, density_diffusion=phy.density_diffusion,
         shepard_every=phy.shepard_every, shepard_region=bounds,
         wall_ghost_terms=not classic,
+        wall_corner_terms=phy.wall_model == "consistent_corners",
         barrier_range_dx=SUPPORT * num.h_factor if classic else 0.5,
     )
     if max_escaped is not None:

@@ -66,9 +66,9 @@ properties:
       kernel_correction: {type: boolean, default: true, description: kernel gradient correction of the pressure term}
       wall_model:
         type: string
-        enum: [consistent, monaghan_kos]
+        enum: [consistent, consistent_corners, monaghan_kos]
         default: consistent
-        description: "consistent: repulsive barrier within dx/2 plus ghost wall terms; monaghan_kos: the classic 2h repulsive force only (SPHysics, the paper)"
+        description: "consistent: repulsive barrier within dx/2 plus ghost wall terms; consistent_corners: the same with corner-aware ghost terms at convex corners (blocks, berm edge); monaghan_kos: the classic 2h repulsive force only (SPHysics, the paper)"
       settle_time: {type: number, minimum: 0, default: 0.5, description: damped relaxation of the initial lattice before t = 0, s}
   domain:
     description: particles leaving this box are removed and counted (null = derived, see docs)

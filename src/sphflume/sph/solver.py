@@ -17,7 +17,8 @@ import numpy as np
 
 from sphflume.sph import eos, equations, integrator, neighbours
 from sphflume.sph.boundary import WallParticles
-from sphflume.sph.kernel import DEFAULT_H_FACTOR, SUPPORT, wall_line_integral_table
+from sphflume.sph.kernel import (DEFAULT_H_FACTOR, SUPPORT, wall_end_integral_table,
+                                 wall_line_integral_table)
 
 
 class SimulationError(RuntimeError):
@@ -52,6 +53,7 @@ class SolverParams:
     kernel_correction: bool = True      #: kernel gradient correction of the pressure term
     density_diffusion: float = 0.1      #: delta of delta-SPH (0: off, the paper's model)
     wall_ghost_terms: bool = True       #: pressure-consistent walls (equations.fluid_wall_forces)
+    wall_corner_terms: bool = False     #: corner-aware ghost terms at convex corners (with ghosts)
     barrier_range_dx: float = 0.5       #: range of the repulsive barrier in dx (SPHysics: 2h/dx)
     shepard_every: int = 30             #: Shepard filter period in steps (0: off)
     shepard_region: tuple[float, float, float, float] = (-math.inf, math.inf, -math.inf, math.inf)
@@ -164,6 +166,12 @@ class Solver:
         self._ghost_table = wall_line_integral_table(params.h_factor)
         self._wall_ghost_weight = (walls.ghost_weight.astype(np.float64) if params.wall_ghost_terms
                                    else np.zeros(walls.size))
+        corners = params.wall_ghost_terms and params.wall_corner_terms
+        self._end_table = (wall_end_integral_table(params.h_factor) if corners
+                           else np.zeros((2, 2)))
+        self._wall_end = tuple(np.ascontiguousarray(getattr(walls, f), dtype=np.float64)
+                               if corners else np.zeros(walls.size)
+                               for f in ("end_x", "end_z", "end_spacing", "end_length"))
         self.dudx, self.dudz, self.dwdx, self.dwdz = (np.zeros(n) for _ in range(4))
         self.xsph_u, self.xsph_w = np.zeros(n), np.zeros(n)
         self.adv_u, self.adv_w = np.zeros(n), np.zeros(n)
@@ -287,12 +295,12 @@ class Solver:
         equations.fluid_wall_forces(
             n, self.x, self.z, self.u, self.w, self.rho, self.p, self.c,
             self.wall_x, self.wall_z, self.wall_u, self.wall_w, self.walls.normal_x,
-            self.walls.normal_z, self.walls.spacing, self._wall_ghost_weight, self.w_order,
-            self.w_cell_start, g.nx, g.nz, g.x_min, g.z_min, g.size,
+            self.walls.normal_z, self.walls.spacing, self._wall_ghost_weight, *self._wall_end,
+            self.w_order, self.w_cell_start, g.nx, g.nz, g.x_min, g.z_min, g.size,
             h, prm.laminar_viscosity, self.wall_mass, prm.rest_density, c0,
             prm.sound_speed_coef / 10.0, prm.gravity, prm.still_water_level,
             prm.still_water_depth, prm.barrier_range_dx * prm.dx, self._ghost_table,
-            prm.kernel_correction, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz,
+            self._end_table, prm.dx, prm.kernel_correction, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz,
             self.m_zz, self.drho_dt)
         if prm.sps:
             delta2 = prm.dx * prm.dx
