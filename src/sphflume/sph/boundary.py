@@ -15,8 +15,7 @@ with the segment's unit normal pointing into the fluid. Corners, seen from the f
   The first and the last particle of a fan (normals of the two segments) also carry the
   segment end for the corner-aware ghost terms (``end_x``, ``end_z``: the unit vector along the
   segment pointing beyond its end, away from the segment; ``end_spacing``: the segment's particle
-  spacing, that of its tangential windows; ``end_length``: the segment's length), see
-  equations.fluid_wall_forces. All other particles have ``end_spacing`` = 0 (no end term).
+  spacing, that of its tangential windows), see equations.fluid_wall_forces. All other particles have ``end_spacing`` = 0 (no end term).
 """
 from __future__ import annotations
 
@@ -39,18 +38,17 @@ class WallParticles:
     #: 1 for particles that stand for a piece of straight wall, 0 for convex-corner fan particles
     ghost_weight: np.ndarray
     #: convex-corner segment ends (first and last fan particle): unit vector along the segment
-    #: pointing beyond its end (m/m), the segment's particle spacing (m; 0: no end term) and
-    #: its length (m); zeros elsewhere
+    #: pointing beyond its end and the segment's particle spacing (m; 0: no end term); zeros
+    #: elsewhere
     end_x: np.ndarray | None = None
     end_z: np.ndarray | None = None
     end_spacing: np.ndarray | None = None
-    end_length: np.ndarray | None = None
 
     FIELDS = ("x", "z", "normal_x", "normal_z", "spacing", "group", "ghost_weight", "end_x",
-              "end_z", "end_spacing", "end_length")
+              "end_z", "end_spacing")
 
     def __post_init__(self):
-        for name in ("end_x", "end_z", "end_spacing", "end_length"):
+        for name in ("end_x", "end_z", "end_spacing"):
             if getattr(self, name) is None:
                 setattr(self, name, np.zeros(self.x.size))
 
@@ -101,9 +99,9 @@ def polyline_wall(vertices, spacing: float, fluid_side: str = "left", group: int
         lengths.append(length)
 
     xs, zs, nxs, nzs, sps, ghosts = [], [], [], [], [], []
-    ends = []  # (end_x, end_z, end_spacing, end_length) per particle
+    ends = []  # (end_x, end_z, end_spacing) per particle
 
-    def add(x, z, nx, nz, sp, ghost=1.0, end=(0.0, 0.0, 0.0, 0.0)):
+    def add(x, z, nx, nz, sp, ghost=1.0, end=(0.0, 0.0, 0.0)):
         xs.append(x); zs.append(z); nxs.append(nx); nzs.append(nz); sps.append(sp)
         ghosts.append(ghost)
         ends.append(end)
@@ -141,17 +139,17 @@ def polyline_wall(vertices, spacing: float, fluid_side: str = "left", group: int
             n_fan = max(2, int(math.ceil(abs(turn) / math.radians(fan_step_deg))) + 1)
             for i in range(n_fan):
                 ang = a1 + turn * i / (n_fan - 1)
-                end = (0.0, 0.0, 0.0, 0.0)
+                end = (0.0, 0.0, 0.0)
                 if i == 0:  # end of segment k (normal n_k): beyond it lies +t_k
-                    end = (t1x, t1z, sp, lengths[k])
+                    end = (t1x, t1z, sp)
                 elif i == n_fan - 1:  # start of segment k + 1 (normal n_(k+1)): beyond, -t_(k+1)
-                    end = (-t2x, -t2z, sp2, lengths[k + 1])
+                    end = (-t2x, -t2z, sp2)
                 add(x1, z1, math.cos(ang), math.sin(ang), corner_sp, ghost=0.0, end=end)
     n = len(xs)
-    ends_arr = np.array(ends, dtype=float).reshape(n, 4)
+    ends_arr = np.array(ends, dtype=float).reshape(n, 3)
     return WallParticles(np.array(xs), np.array(zs), np.array(nxs), np.array(nzs),
                          np.array(sps), np.full(n, group, dtype=np.int64), np.array(ghosts),
-                         *(np.ascontiguousarray(ends_arr[:, i]) for i in range(4)))
+                         *(np.ascontiguousarray(ends_arr[:, i]) for i in range(3)))
 
 
 def closed_wall(vertices, spacing: float, fluid_side: str = "right", group: int = 0,

@@ -38,7 +38,7 @@ import numpy as np
 from numba import njit, prange
 
 from sphflume.sph.kernel import (kernel_gradient_factor, kernel_value, wall_end_integral,
-                                 wall_end_line_sum, wall_line_integral)
+                                 wall_line_integral)
 from sphflume.sph.neighbours import row_span
 
 #: smallest det(M_a) for which the kernel gradient correction is applied (full support: 1;
@@ -312,10 +312,10 @@ def fluid_fluid_rates(
 @njit(cache=True, parallel=True, fastmath=True)
 def fluid_wall_forces(
     n, x, z, u, w, rho, p, c,
-    wx, wz, wu, ww, wnx, wnz, wspacing, wghost, wex, wez, wesp, wlen, w_order, w_cell_start,
+    wx, wz, wu, ww, wnx, wnz, wspacing, wghost, wex, wez, wesp, w_order, w_cell_start,
     nx, nz, x_min, z_min,
     cell_size, h, laminar_viscosity, wall_mass, rest_density, ref_sound_speed, beta, gravity,
-    z_surface, still_water_depth, barrier_range, ghost_table, end_table, dx, correct_pressure,
+    z_surface, still_water_depth, barrier_range, ghost_table, end_table, correct_pressure,
     ax, az, pax, paz, m_xx, m_xz, m_zz, drho_dt,
 ):
     """Wall terms for the n active fluid particles, then the final accelerations ax, az.
@@ -340,26 +340,27 @@ def fluid_wall_forces(
        with wghost = 1 (not the fan particles of convex corners).
     2b. Corner-aware ghost terms (wall_model 'consistent_corners'; off where wesp = 0): the
        ghost term of a straight wall is exact only away from its ends. A segment that ends at a
-       convex corner V (unit vector e_j along the segment pointing beyond its end, its particle
-       spacing db_e = wesp[j] and length L = wlen[j], carried by the first or last particle of
-       the corner's fan, normal n_j) truly contributes the kernel renormalisation gradient of
-       its own extent only (boundary-integral form, Kulasegaram et al. 2004; Ferrand et al. 2013:
-       grad gamma_a = -sum_segments int_segment W n dl, here with this model's ghost rows). With
-       psi = (x_a - V).n_j, xi = (x_a - V).e_j, the fan particle adds to the pressure and
-       continuity terms as in 2 the weight
-           E = F(psi, xi) - Lambda(psi) w(xi)                 for psi > 0,
-           E = sum_m dx W(|(xi + (m + 1/2) dx, psi)|)          for psi <= 0, xi > 0 (nodes < L),
-       (the continuity term -2 rho_a E u_n as in 2 for psi > 0 only: beside the other segment
-       the ghosts, mirrored about that one, move with the particle along n_j),
-       with F the ghost rows integrated over the segment only (kernel.wall_end_integral_table)
-       and w(xi) = 1 (xi <= -db_e), 1/2 (1 + cos(pi (xi + db_e)/db_e)) (-db_e < xi < 0), 0
-       (xi >= 0) what the segment's windowed half-plane terms of 2 already gave. So in front of
-       a segment up to its end the weights sum to F instead of the full half-plane (which
-       over-pushes particles beside a corner), a particle diagonal to the corner (beyond both
-       segments' ends, where no window reaches) gets both segments' F, and a particle beside the
-       other segment gets this segment's line term (the part of the corner's solid tangential to
-       the other segment: its ghost rows end on this segment's line at the nodes). E vanishes
-       beyond 2h from V, and on a straight wall away from ends nothing changes.
+       convex corner V (unit vector e_j along the segment pointing beyond its end and its
+       particle spacing db_e = wesp[j], carried by the first or last particle of the corner's
+       fan, normal n_j) truly contributes the kernel renormalisation gradient of its own extent
+       only (boundary-integral form, Kulasegaram et al. 2004; Ferrand et al. 2013: grad
+       gamma_a = -sum_segments int_segment W n dl, here with this model's ghost lattice).
+       With psi = (x_a - V).n_j and xi = (x_a - V).e_j the fan particle adds to the pressure
+       term, as in 2, the weight
+           E = F(psi, xi) - [psi > 0] Lambda(psi) w(xi),
+       F the normal part of the kernel gradient sum of the segment's ghosts, anchored at V
+       (kernel.wall_end_integral_table), w(xi) = 1 (xi <= -db_e), 1/2 (1 + cos(pi (xi + db_e)
+       / db_e)) (-db_e < xi < 0), 0 (xi >= 0) what the segment's windowed half-plane terms
+       already gave; and -2 rho_a E u_n to continuity where psi > 0 (beside the other segment,
+       psi <= 0, the ghosts are mirrored about that one and move with the particle along n_j).
+       So in front of a segment up to its end the weights sum to F instead of the full
+       half-plane (which over-pushes the particles beside a corner); a particle diagonal to
+       the corner (beyond both segments' ends, where no window reaches) gets both segments' F;
+       a particle beside the other segment gets this segment's F with psi < 0 (the part of the
+       corner's solid tangential to the other segment). For a 90-degree corner with faces half
+       a spacing off the fluid lattice the weights are those of the exact mirror lattice. E
+       vanishes 2h from V, and on a straight wall away from ends nothing changes. Segments
+       shorter than 2h are approximate where psi < 0.
     3. Wall viscosity: the Morris term with the wall particle's velocity, mass ``wall_mass``
        and density rho0.
     Then the kernel gradient correction M_a^-1 is applied to the pressure term (when
@@ -432,9 +433,9 @@ def fluid_wall_forces(
                 end_spacing = wesp[j]
                 if end_spacing > 0.0:
                     xi_e = rx * wex[j] + rz * wez[j]
+                    lam = wall_end_integral(psi, xi_e, h, end_table)
                     if psi > 0.0:
-                        lam = wall_end_integral(psi, xi_e, h, end_table)
-                        if xi_e < 0.0:
+                        if xi_e < 0.0:  # less what the segment's windows already gave
                             full = wall_line_integral(psi, h, ghost_table)
                             if xi_e <= -end_spacing:
                                 lam -= full
@@ -442,10 +443,6 @@ def fluid_wall_forces(
                                 lam -= full * 0.5 * (1.0 + math.cos(
                                     math.pi * (xi_e + end_spacing) / end_spacing))
                         s_drho -= 2.0 * rhoa * lam * (vx * nxj + vz * nzj)
-                    else:
-                        # beside the other segment: ghosts mirrored about that segment move
-                        # with the particle along n_j, no continuity term
-                        lam = wall_end_line_sum(psi, xi_e, h, dx, wlen[j])
                     s_px += ghost_p * lam * nxj
                     s_pz += ghost_p * lam * nzj
                 r = math.sqrt(r2)

@@ -111,69 +111,62 @@ def wall_line_integral(psi, h, table):
     return ((1.0 - frac) * table[i] + frac * table[i + 1]) / h
 
 
-#: number of points of the tangential axis (xi/h in [-2, 2]) of wall_end_integral_table; every
-#: 20th point of the tangential quadrature grid of wall_line_integral_table, so that the table's
-#: first column equals that table
+#: points of the tangential axis (xi/h in [-2, 2]) of wall_end_integral_table
 END_TABLE_XI_POINTS = 201
 
 
-def wall_end_integral_table(h_over_dx: float, n: int = 401) -> np.ndarray:
-    """Table f[i, k] = h F(t_i h, s_k h) of the ghost term of a wall segment that ends, for the
-    corner-aware ghost terms; t = psi/h in [0, 2] (as wall_line_integral_table), s = xi/h in
-    [-2, 2] (END_TABLE_XI_POINTS points).
+def wall_end_integral_table(h_over_dx: float, n: int = 801) -> np.ndarray:
+    """Table f[i, k] = h F(t_i h, s_k h) of the ghost term of a wall segment that ends (at a
+    convex corner V), for the corner-aware ghost terms; t = psi/h in [-2, 2] (n points, the
+    resolution of wall_line_integral_table), s = xi/h in [-2, 2] (END_TABLE_XI_POINTS points).
 
-    A fluid particle at normal distance psi > 0 from a segment's line and at tangential offset
-    xi beyond the segment's end (xi < 0: in front of the segment) misses the ghost rows of the
-    straight-wall term (rows parallel to the wall at psi + dx/2 + m dx, spread along it; see
-    wall_line_integral_table) only over the segment's extent:
+    psi is the particle's signed distance from the segment's line (along the segment's normal,
+    into the fluid), xi its offset along the segment beyond its end (xi < 0: in front of the
+    segment). The missing neighbours of the segment are ghosts on the lattice anchored at V,
+    (i + 1/2) dx back along the segment and dx/2 + m dx beyond its line (for a 90-degree corner
+    of a block whose faces lie half a spacing off a fluid lattice, the exact mirror of the
+    lattice in the block's quadrant), and F is the normal part of their kernel gradient sum:
 
-        F(psi, xi) = int_xi^inf K(psi, sigma) dsigma,
-        K(psi, sigma) = sum_m dx |dW/dn|(sigma, psi + dx/2 + m dx),
+        F(psi, xi) = sum_(i, m >= 0) dx^2 |dW/dn|(xi + (i + 1/2) dx, psi + dx/2 + m dx)
 
-    the row kernel integrated along the segment (the boundary-integral form of the kernel
-    renormalisation gradient of Kulasegaram et al. 2004 and Ferrand et al. 2013 with the
-    semi-discrete ghost rows of this model). F(psi, -inf) = Lambda(psi) (the straight wall,
-    first column of the table, equal to wall_line_integral_table(h_over_dx)), F(psi, +inf) = 0.
+    (dW/dn taken with its sign: negative for ghosts between the particle and the line, psi <
+    0), the discrete form of the boundary integral of the kernel renormalisation gradient,
+    grad gamma_a = -sum_segments int_segment W n dl (Kulasegaram et al. 2004; Ferrand et al.
+    2013): for psi > 0 and xi -> -inf it tends to the straight wall's Lambda(psi) (rows spread
+    along the wall, wall_line_integral_table) up to the aliasing of a row sum (< 1e-4), and
+    it vanishes where V is 2h or more away (for psi >= -dx/2; below, the rows on both sides of
+    a lattice-aligned particle cancel).
     """
-    t = np.linspace(0.0, SUPPORT, n)
-    sigma = np.linspace(-SUPPORT, SUPPORT, 4001)
-    step = (sigma.size - 1) // (END_TABLE_XI_POINTS - 1)
+    t = np.linspace(-SUPPORT, SUPPORT, n)
+    s = np.linspace(-SUPPORT, SUPPORT, END_TABLE_XI_POINTS)
     spacing = 1.0 / h_over_dx
-    k_rows = np.zeros((n, sigma.size))
-    m = 0
-    while True:
-        dist = t + 0.5 * spacing + m * spacing
-        if dist.min() >= SUPPORT:
-            break
-        q = np.sqrt(sigma[None, :] ** 2 + dist[:, None] ** 2)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            g = np.where((q < SUPPORT) & (q > 0),
-                         3.0 / (2.0 * math.pi) * (1.0 - 0.5 * q) * dist[:, None] / q, 0.0)
-        k_rows += spacing * g
-        m += 1
-    # cumulative trapezoid from sigma = +2 down: tail[:, i] = int_sigma_i^2 K
-    d_sigma = np.diff(sigma)
-    pieces = 0.5 * (k_rows[:, 1:] + k_rows[:, :-1]) * d_sigma[None, :]
-    tail = np.zeros_like(k_rows)
-    tail[:, :-1] = np.cumsum(pieces[:, ::-1], axis=1)[:, ::-1]
-    return np.ascontiguousarray(tail[:, ::step])
+    out = np.zeros((n, s.size))
+    n_nodes = int(math.ceil(2.0 * SUPPORT / spacing)) + 2
+    for m in range(n_nodes):
+        dist = t + (m + 0.5) * spacing
+        for i in range(n_nodes):
+            along = s + (i + 0.5) * spacing
+            q = np.sqrt(along[None, :] ** 2 + dist[:, None] ** 2)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                g = np.where((q < SUPPORT) & (q > 0),
+                             3.0 / (2.0 * math.pi) * (1.0 - 0.5 * q) * dist[:, None] / q, 0.0)
+            out += spacing * spacing * g
+    return out
 
 
 @njit(cache=True, inline="always")
 def wall_end_integral(psi, xi, h, table):
-    """F(psi, xi) (1/m) of wall_end_integral_table by bilinear interpolation; 0 for psi >= 2h or
-    xi >= 2h, F(psi, -2h) = Lambda(psi) for xi <= -2h; psi is clamped at 0 from below."""
+    """F(psi, xi) (1/m) of wall_end_integral_table by bilinear interpolation; 0 for |psi| >= 2h
+    or xi >= 2h; xi is clamped at -2h from below."""
     t = psi / h
     s = xi / h
     n_t = table.shape[0]
     n_s = table.shape[1]
-    if t >= SUPPORT or s >= SUPPORT:
+    if t >= SUPPORT or t <= -SUPPORT or s >= SUPPORT:
         return 0.0
-    if t < 0.0:
-        t = 0.0
     if s < -SUPPORT:
         s = -SUPPORT
-    pos_t = t / SUPPORT * (n_t - 1)
+    pos_t = (t + SUPPORT) / (2.0 * SUPPORT) * (n_t - 1)
     i = min(int(pos_t), n_t - 2)
     ft = pos_t - i
     pos_s = (s + SUPPORT) / (2.0 * SUPPORT) * (n_s - 1)
@@ -182,23 +175,3 @@ def wall_end_integral(psi, xi, h, table):
     low = (1.0 - fs) * table[i, k] + fs * table[i, k + 1]
     high = (1.0 - fs) * table[i + 1, k] + fs * table[i + 1, k + 1]
     return ((1.0 - ft) * low + ft * high) / h
-
-
-@njit(cache=True, inline="always")
-def wall_end_line_sum(psi, xi, h, dx, length):
-    """sum_m dx W(sqrt((xi + (m + 1/2) dx)^2 + psi^2), h) over the nodes (m + 1/2) dx < length
-    of a segment that ends at offset xi behind the particle (1/m): the midpoint rule of
-    int W dl along the segment, for a particle beside the segment's line (psi <= 0) beyond its
-    end (xi > 0; 0 otherwise). It is the tangential part of the corner's solid that the other
-    segment's ghost rows (spaced dx, ending on this segment's line at these nodes) carry."""
-    if xi <= 0.0:
-        return 0.0
-    total = 0.0
-    support = SUPPORT * h
-    off = xi + 0.5 * dx
-    along = 0.5 * dx
-    while off < support and along < length:
-        total += kernel_value(math.sqrt(off * off + psi * psi), h)
-        off += dx
-        along += dx
-    return dx * total

@@ -171,7 +171,7 @@ class Solver:
                            else np.zeros((2, 2)))
         self._wall_end = tuple(np.ascontiguousarray(getattr(walls, f), dtype=np.float64)
                                if corners else np.zeros(walls.size)
-                               for f in ("end_x", "end_z", "end_spacing", "end_length"))
+                               for f in ("end_x", "end_z", "end_spacing"))
         self.dudx, self.dudz, self.dwdx, self.dwdz = (np.zeros(n) for _ in range(4))
         self.xsph_u, self.xsph_w = np.zeros(n), np.zeros(n)
         self.adv_u, self.adv_w = np.zeros(n), np.zeros(n)
@@ -300,7 +300,7 @@ class Solver:
             h, prm.laminar_viscosity, self.wall_mass, prm.rest_density, c0,
             prm.sound_speed_coef / 10.0, prm.gravity, prm.still_water_level,
             prm.still_water_depth, prm.barrier_range_dx * prm.dx, self._ghost_table,
-            self._end_table, prm.dx, prm.kernel_correction, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz,
+            self._end_table, prm.kernel_correction, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz,
             self.m_zz, self.drho_dt)
         if prm.sps:
             delta2 = prm.dx * prm.dx
