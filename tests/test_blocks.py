@@ -168,6 +168,59 @@ def test_closed_wall_has_fans_at_every_corner_and_no_duplicate():
     assert not scene.blocks[0].contains(out[:, 0], out[:, 1]).any()
 
 
+def test_closed_wall_fans_carry_the_segment_ends():
+    """The first and last particle of each corner fan carry the end of the face they close:
+    a unit vector along the face pointing beyond its end, and the face's particle spacing."""
+    scene = scene_from_dict(tank(FLOAT), warn=False)
+    block = scene.blocks[0]
+    parts = closed_wall(block.wall().array(), 0.5 * DX, block.wall().fluid_side)
+    ends = parts.end_spacing > 0
+    assert ends.sum() == 8 and np.all(parts.ghost_weight[ends] == 0.0)  # two per corner
+    ex, ez = parts.end_x[ends], parts.end_z[ends]
+    assert np.allclose(np.hypot(ex, ez), 1.0)
+    assert np.allclose(ex * parts.normal_x[ends] + ez * parts.normal_z[ends], 0.0, atol=1e-12)
+    # back along the face (against e) lies the face, on the block's outline; beyond, outside
+    back = np.c_[parts.x[ends] - 1e-3 * ex - 1e-6 * parts.normal_x[ends],
+                 parts.z[ends] - 1e-3 * ez - 1e-6 * parts.normal_z[ends]]
+    beyond = np.c_[parts.x[ends] + 1e-3 * ex, parts.z[ends] + 1e-3 * ez]
+    assert block.contains(back[:, 0], back[:, 1]).all()
+    assert not block.contains(beyond[:, 0], beyond[:, 1]).any()
+    assert np.allclose(parts.end_spacing[ends], 0.5 * DX)
+
+
+def test_corner_terms_balance_a_lattice_at_rest_round_a_block():
+    """A lattice at rest at uniform pressure (p = 1008 Pa) round a block whose faces lie dx/2
+    off it: with the corner-aware ghost terms the particles diagonal to the corners are in
+    equilibrium (the default terms draw them into the corner at 17 m/s^2); what is left near
+    the block is the straight wall's own residual (the ghost rows spread along the wall
+    against the fluid's discrete rows, about 1 % of the half-plane term: 0.8 m/s^2 here),
+    which the corner terms remove within 2h of a corner."""
+    from sphflume.sph.solver import Solver, SolverParams
+    from sphflume.validation.tanks import square_lattice
+
+    hw, hh = 0.1, 0.05
+    walls = closed_wall([[0, -hh], [hw, -hh], [hw, hh], [-hw, hh], [-hw, -hh], [0, -hh]],
+                        0.5 * DX, "right")
+    x, z = square_lattice(-0.25, 0.25, -0.25, 0.25, DX)
+    keep = ~((np.abs(x) < hw) & (np.abs(z) < hh))
+    x, z = x[keep], z[keep]
+    worst = {}
+    for corners in (False, True):
+        prm = SolverParams(dx=DX, still_water_depth=0.4, still_water_level=1.0, sps=False,
+                           shepard_every=0, wall_corner_terms=corners)
+        rho = np.full(x.size, 1.001 * prm.rest_density)
+        s = Solver(prm, x, z, rho, rho * DX * DX, walls, (-0.3, 0.3, -0.3, 0.3))
+        n = s.n_active
+        dx_out = np.abs(s.x[:n]) - hw
+        dz_out = np.abs(s.z[:n]) - hh
+        residual = np.hypot(s.ax[:n], s.az[:n] + prm.gravity)
+        diagonal = (dx_out > 0) & (dz_out > 0) & (np.hypot(dx_out, dz_out) < 2 * s._h)
+        near = (np.hypot(np.maximum(dx_out, 0), np.maximum(dz_out, 0)) < 2 * s._h)
+        worst[corners] = residual[diagonal].max(), residual[near].max()
+    assert worst[False][0] > 10.0
+    assert worst[True][0] < 0.01 and worst[True][1] < 1.0
+
+
 def test_armour_blocks_lie_on_the_mound():
     scene = composite_breakwater(0.326, 0.12, 1.3, 0.02, end_time=2.0, warn=False,
                                  armour={"n_slope": 3, "n_berm": 1})
@@ -246,11 +299,14 @@ STILL_WATER_XFAIL = (
     "particles just beside the corner; the flow this pumps never settles. With 'monaghan_kos' "
     "walls the water stays still but the 2h repulsive layer carries part of the load that "
     "the pressure should (buoyancy -22 %, the bed block -13 %; the left tank wall -12 %); "
-    "needs a corner-aware ghost term in sph/equations.py")
+    "wall_model 'consistent_corners' (the corner-aware ghost terms) passes")
 
 
-@pytest.mark.xfail(strict=True, reason=STILL_WATER_XFAIL)
-@pytest.mark.parametrize("wall_model", ["consistent", "monaghan_kos"])
+@pytest.mark.parametrize("wall_model", [
+    "consistent_corners",
+    pytest.param("consistent", marks=pytest.mark.xfail(strict=True, reason=STILL_WATER_XFAIL)),
+    pytest.param("monaghan_kos", marks=pytest.mark.xfail(strict=True, reason=STILL_WATER_XFAIL)),
+])
 def test_still_water_block_forces_are_hydrostatic(tmp_path, wall_model):
     """Means after settling: the submerged block's Fz = rho0 g A within 5 % (its top and
     bottom see the same free-surface pressure offset of WCSPH, which cancels in the

@@ -8,6 +8,7 @@ from scipy import integrate
 from sphflume.sph import neighbours
 from sphflume.sph.boundary import polyline_wall
 from sphflume.sph.kernel import (DEFAULT_H_FACTOR, kernel_gradient_factor, kernel_value,
+                                 wall_end_integral, wall_end_integral_table,
                                  wall_line_integral_table)
 from sphflume.sph.solver import SimulationError
 from sphflume.validation import tanks
@@ -50,6 +51,28 @@ def test_wall_table_continuum_limit():
     table = wall_line_integral_table()
     assert table[0] == pytest.approx(2 / math.pi, rel=1e-5)
     assert table[-1] == 0.0 and np.all(np.diff(table) <= 1e-12)
+
+
+def test_wall_end_table_is_the_mirror_lattice_of_a_corner():
+    """At a 90-degree convex corner (solid x < 0, z < 0) whose faces lie half a spacing off the
+    fluid lattice, the two faces' end weights F (normal parts) give the kernel gradient sum of
+    the lattice nodes inside the solid quadrant, the neighbours the truncated kernel misses;
+    far in front of a face F is the straight wall's Lambda (up to the row sum's aliasing)."""
+    dx = 1.0
+    h = DEFAULT_H_FACTOR * dx
+    table = wall_end_integral_table(DEFAULT_H_FACTOR)
+    nodes = -(np.arange(8) + 0.5) * dx
+    gx, gz = (g.ravel() for g in np.meshgrid(nodes, nodes))
+    for ax, az in [(0.5, 0.5), (-0.5, 0.5), (0.5, -1.5), (1.5, 0.5), (-1.5, 1.5), (0.5, -2.5)]:
+        rx, rz = ax - gx, az - gz
+        f = np.array([kernel_gradient_factor(r, h) for r in np.hypot(rx, rz)])
+        exact = np.array([np.sum(f * rx), np.sum(f * rz)]) * dx * dx
+        model = -np.array([wall_end_integral(ax, az, h, table), wall_end_integral(az, ax, h, table)])
+        assert model == pytest.approx(exact, abs=1e-4), (ax, az)
+    line = wall_line_integral_table(DEFAULT_H_FACTOR)
+    t = np.linspace(-2, 2, table.shape[0])
+    assert np.allclose(table[t >= 0, 0], line, atol=0.02 * line[0])
+    assert np.all(table[:, -1] == 0.0)
 
 
 def test_cell_list_finds_exactly_the_brute_force_pairs():
