@@ -109,3 +109,69 @@ def wall_line_integral(psi, h, table):
     i = int(pos)
     frac = pos - i
     return ((1.0 - frac) * table[i] + frac * table[i + 1]) / h
+
+
+#: points of the tangential axis (xi/h in [-2, 2]) of wall_end_integral_table
+END_TABLE_XI_POINTS = 201
+
+
+def wall_end_integral_table(h_over_dx: float, n: int = 801) -> np.ndarray:
+    """Table f[i, k] = h F(t_i h, s_k h) of the ghost term of a wall segment that ends (at a
+    convex corner V), for the corner-aware ghost terms; t = psi/h in [-2, 2] (n points, the
+    resolution of wall_line_integral_table), s = xi/h in [-2, 2] (END_TABLE_XI_POINTS points).
+
+    psi is the particle's signed distance from the segment's line (along the segment's normal,
+    into the fluid), xi its offset along the segment beyond its end (xi < 0: in front of the
+    segment). The missing neighbours of the segment are ghosts on the lattice anchored at V,
+    (i + 1/2) dx back along the segment and dx/2 + m dx beyond its line (for a 90-degree corner
+    of a block whose faces lie half a spacing off a fluid lattice, the exact mirror of the
+    lattice in the block's quadrant), and F is the normal part of their kernel gradient sum:
+
+        F(psi, xi) = sum_(i, m >= 0) dx^2 |dW/dn|(xi + (i + 1/2) dx, psi + dx/2 + m dx)
+
+    (dW/dn taken with its sign: negative for ghosts between the particle and the line, psi <
+    0), the discrete form of the boundary integral of the kernel renormalisation gradient,
+    grad gamma_a = -sum_segments int_segment W n dl (Kulasegaram et al. 2004; Ferrand et al.
+    2013): for psi > 0 and xi -> -inf it tends to the straight wall's Lambda(psi) (rows spread
+    along the wall, wall_line_integral_table) up to the aliasing of a row sum (< 1e-4), and
+    it vanishes where V is 2h or more away (for psi >= -dx/2; below, the rows on both sides of
+    a lattice-aligned particle cancel).
+    """
+    t = np.linspace(-SUPPORT, SUPPORT, n)
+    s = np.linspace(-SUPPORT, SUPPORT, END_TABLE_XI_POINTS)
+    spacing = 1.0 / h_over_dx
+    out = np.zeros((n, s.size))
+    n_nodes = int(math.ceil(2.0 * SUPPORT / spacing)) + 2
+    for m in range(n_nodes):
+        dist = t + (m + 0.5) * spacing
+        for i in range(n_nodes):
+            along = s + (i + 0.5) * spacing
+            q = np.sqrt(along[None, :] ** 2 + dist[:, None] ** 2)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                g = np.where((q < SUPPORT) & (q > 0),
+                             3.0 / (2.0 * math.pi) * (1.0 - 0.5 * q) * dist[:, None] / q, 0.0)
+            out += spacing * spacing * g
+    return out
+
+
+@njit(cache=True, inline="always")
+def wall_end_integral(psi, xi, h, table):
+    """F(psi, xi) (1/m) of wall_end_integral_table by bilinear interpolation; 0 for |psi| >= 2h
+    or xi >= 2h; xi is clamped at -2h from below."""
+    t = psi / h
+    s = xi / h
+    n_t = table.shape[0]
+    n_s = table.shape[1]
+    if t >= SUPPORT or t <= -SUPPORT or s >= SUPPORT:
+        return 0.0
+    if s < -SUPPORT:
+        s = -SUPPORT
+    pos_t = (t + SUPPORT) / (2.0 * SUPPORT) * (n_t - 1)
+    i = min(int(pos_t), n_t - 2)
+    ft = pos_t - i
+    pos_s = (s + SUPPORT) / (2.0 * SUPPORT) * (n_s - 1)
+    k = min(int(pos_s), n_s - 2)
+    fs = pos_s - k
+    low = (1.0 - fs) * table[i, k] + fs * table[i, k + 1]
+    high = (1.0 - fs) * table[i + 1, k] + fs * table[i + 1, k + 1]
+    return ((1.0 - ft) * low + ft * high) / h
