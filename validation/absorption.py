@@ -35,8 +35,9 @@ from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.scene.breakwater import flat_flume
 from sphflume.validation.waves import run_flume
-from sphflume.waves.dispersion import wavelength, wavenumber
-from sphflume.waves.linear import group_velocity, piston_transfer_kh
+from sphflume.waves.dispersion import wavelength
+from sphflume.waves.linear import group_velocity
+from sphflume.waves.paddle import PistonPaddle
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.06, 1.3
 RAMP_PERIODS, RUN_PERIODS = 2, 20
@@ -135,7 +136,7 @@ def main(argv=None) -> int:
         t = ds.time.values
         paddle = ds.paddle_position.values
         last = t >= t[-1] - 5 * PERIOD
-        stroke = HEIGHT / float(piston_transfer_kh(wavenumber(PERIOD, DEPTH) * DEPTH))
+        stroke = PistonPaddle(height=HEIGHT, period=PERIOD, depth=DEPTH).stroke
         mean_position = float(paddle[last].mean())
         table[f"paddle_mean_{tag}_m"] = [
             float(paddle[(t >= k * PERIOD) & (t < (k + 1) * PERIOD)].mean())

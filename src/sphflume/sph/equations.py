@@ -61,6 +61,21 @@ def particle_terms(n, rho, mass, p, tau_xx, tau_xz, tau_zz, p_over_rho2, volume,
         tzz_over_rho2[a] = tau_zz[a] * inv_rho2
 
 
+@njit(cache=True, inline="always")
+def _later_cells(cell_start, cx, cz, nx, nz):
+    """Cells whose particles a particle of cell (cx, cz) pairs with in the pair loop:
+    (row_end, up_start, up_end). Its own cell and the next one of the row are one contiguous
+    range ending at row_end; cells cx-1..cx+1 of the next row are [up_start, up_end) (empty
+    in the top row)."""
+    row = cz * nx
+    row_end = cell_start[row + min(cx + 1, nx - 1) + 1]
+    if cz + 1 < nz:
+        up_start, up_end = row_span(cell_start, row + nx, cx, nx)
+    else:
+        up_start, up_end = 0, 0
+    return row_end, up_start, up_end
+
+
 #: width in cells of the strips of the pair loop (>= 2, so that the strips of one colour share
 #: no particle; fixed, so that the summation order, hence the result, does not depend on the
 #: number of threads)
@@ -122,12 +137,9 @@ def fluid_fluid_rates(
     # size of the per-strip list of a particle's neighbours within 2h
     max_candidates = 1
     for cz in range(nz):
-        row = cz * nx
         for cx in range(nx):
-            count = cell_start[row + min(cx + 1, nx - 1) + 1] - cell_start[row + cx]
-            if cz + 1 < nz:
-                lo, hi = row_span(cell_start, row + nx, cx, nx)
-                count += hi - lo
+            row_end, up_start, up_end = _later_cells(cell_start, cx, cz, nx, nz)
+            count = row_end - cell_start[cz * nx + cx] + up_end - up_start
             max_candidates = max(max_candidates, count)
     for colour in range(2):
         for s in prange((n_strips - colour + 1) // 2):
@@ -137,12 +149,7 @@ def fluid_fluid_rates(
             for cz in range(nz):
                 row = cz * nx
                 for cx in range(cx_lo, cx_hi):
-                    # own cell after a, and the next cell of the row: one contiguous range
-                    row_end = cell_start[row + min(cx + 1, nx - 1) + 1]
-                    if cz + 1 < nz:
-                        up_start, up_end = row_span(cell_start, row + nx, cx, nx)
-                    else:
-                        up_start, up_end = 0, 0
+                    row_end, up_start, up_end = _later_cells(cell_start, cx, cz, nx, nz)
                     for a in range(cell_start[row + cx], cell_start[row + cx + 1]):
                         xa = inp[a, 0]
                         za = inp[a, 1]

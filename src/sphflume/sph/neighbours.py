@@ -95,21 +95,16 @@ def counting_sort(cell, n_cells, order, cell_start):
 
 
 @njit(cache=True, parallel=True)
-def permute_particles(order, fields, scratch, ids, scratch_ids):
-    """Each row of ``fields`` (k x n, float) and of ``ids`` (m x n, int) permuted in place,
-    row[:] = row[order], through scratch arrays of the same shapes: one call for all
-    per-particle arrays of a sort, threads over rows (one parallel region per array)."""
+def permute_rows(order, rows, scratch):
+    """Each row of ``rows`` (k x n) permuted in place, row[:] = row[order], through a scratch
+    array of the same shape: one call for all per-particle arrays stored as rows of one array,
+    threads over rows."""
     n = order.size
-    for k in prange(fields.shape[0]):
+    for k in prange(rows.shape[0]):
         for i in range(n):
-            scratch[k, i] = fields[k, order[i]]
+            scratch[k, i] = rows[k, order[i]]
         for i in range(n):
-            fields[k, i] = scratch[k, i]
-    for k in prange(ids.shape[0]):
-        for i in range(n):
-            scratch_ids[k, i] = ids[k, order[i]]
-        for i in range(n):
-            ids[k, i] = scratch_ids[k, i]
+            rows[k, i] = scratch[k, i]
 
 
 @njit(cache=True, inline="always")

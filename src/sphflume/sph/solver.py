@@ -226,8 +226,8 @@ class Solver:
         if newly_out.any():
             self._escape(np.flatnonzero(newly_out), reason="left the domain")
         self.n_active = neighbours.counting_sort(self.cell, g.n_cells, self.order, self.cell_start)
-        neighbours.permute_particles(self.order, self._fluid, self._scratch_fluid, self._ids,
-                                     self._scratch_ids)
+        neighbours.permute_rows(self.order, self._fluid, self._scratch_fluid)
+        neighbours.permute_rows(self.order, self._ids, self._scratch_ids)
         self.active[:] = False
         self.active[: self.n_active] = True
         if self.n - self.n_active != self.escaped_total:

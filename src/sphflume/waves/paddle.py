@@ -139,6 +139,9 @@ class PistonPaddle:
     _displacement_amplitudes: np.ndarray = field(init=False, repr=False, compare=False)
     _phases: np.ndarray = field(init=False, repr=False, compare=False)
     _elevation_amplitudes: np.ndarray = field(init=False, repr=False, compare=False)
+    #: (omega, phase, X, a) per component as floats, and the last (t, _linear_terms(t))
+    _components: tuple = field(init=False, repr=False, compare=False)
+    _linear_cache: tuple | None = field(init=False, repr=False, compare=False, default=None)
 
     @property
     def is_series(self) -> bool:
@@ -166,6 +169,9 @@ class PistonPaddle:
             self._init_series()
         else:
             self._init_regular()
+        self._components = tuple(zip(self._omegas.tolist(), self._phases.tolist(),
+                                     self._displacement_amplitudes.tolist(),
+                                     self._elevation_amplitudes.tolist()))
         if self.ramp_time is None:
             self.ramp_time = DEFAULT_RAMP_PERIODS * self.reference_period
         if self.ramp_time < 0.0:
@@ -259,23 +265,17 @@ class PistonPaddle:
 
         Plain floats (a solver stage asks for the motion several times at one t, and numpy's
         per-call cost on arrays of a few components is 20 us); the last result is kept."""
-        cached = self.__dict__.get("_linear_cache")
+        cached = self._linear_cache
         if cached is not None and cached[0] == t:
             return cached[1]
-        components = self.__dict__.get("_components")
-        if components is None:
-            components = tuple(zip(self._omegas.tolist(), self._phases.tolist(),
-                                   self._displacement_amplitudes.tolist(),
-                                   self._elevation_amplitudes.tolist()))
-            self.__dict__["_components"] = components
         x = u = eta = 0.0
-        for omega, phase, amp_x, amp_eta in components:
+        for omega, phase, amp_x, amp_eta in self._components:
             arg = omega * t + phase
             sin, cos = math.sin(arg), math.cos(arg)
             x += amp_x * sin
             u += amp_x * omega * cos
             eta += amp_eta * cos
-        self.__dict__["_linear_cache"] = (t, (x, u, eta))
+        self._linear_cache = (t, (x, u, eta))
         return x, u, eta
 
     def target_displacement(self, t: float) -> float:
