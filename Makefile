@@ -42,7 +42,7 @@ validate: $(STAMP)
 	$(BIN)/python validation/coupling_bichromatic.py --dx 0.025; a=$$?; \
 	$(BIN)/python validation/second_order_harmonics.py --dx 0.025; b=$$?; \
 	$(BIN)/python validation/regular_wave.py --dx 0.012 --threads 2; c=$$?; \
-	$(BIN)/python validation/absorption.py --dx 0.03 --drift-periods 3; d=$$?; \
+	$(BIN)/python validation/absorption.py --dx 0.03; d=$$?; \
 	exit $$((a || b || c || d))
 
 clean:

@@ -27,7 +27,7 @@ def test_stroke_and_target_signal():
     p = PistonPaddle(height=H, period=T, depth=D)
     assert p.stroke == pytest.approx(H / piston_transfer(T, D), rel=1e-13)
     assert p.stroke == pytest.approx(0.12083, abs=1e-5)
-    assert p.ramp_time == pytest.approx(2 * T) and p.drift_time == pytest.approx(10 * T)
+    assert p.ramp_time == pytest.approx(2 * T) and p.drift_time == pytest.approx(2 * T)
     t = 5.0 * T + 0.3  # after the ramp
     omega = 2 * math.pi / T
     assert p.target_displacement(t) == pytest.approx(0.5 * p.stroke * math.sin(omega * t))
@@ -95,8 +95,8 @@ def test_constant_offset_is_corrected_by_drift_term():
 
 def test_absorbs_a_reflected_wave_in_shallow_water_sense():
     # a reflected wave eta_R arriving at the paddle: the correction velocity is -G eta_R,
-    # i.e. the long-wave particle velocity of a wave travelling towards -x (drift is slow)
-    p = PistonPaddle(height=H, period=T, depth=D)
+    # i.e. the long-wave particle velocity of a wave travelling towards -x (drift slow: 10 T)
+    p = PistonPaddle(height=H, period=T, depth=D, drift_time=10 * T)
     omega = 2 * math.pi / T
     a_r = 0.01
 
@@ -110,6 +110,33 @@ def test_absorbs_a_reflected_wave_in_shallow_water_sense():
     amp = np.sqrt(2 * np.mean(correction[last] ** 2))
     assert amp == pytest.approx(math.sqrt(9.81 / D) * a_r, rel=0.02)
     assert np.max(np.abs(correction[last] - expected)) < 0.05 * math.sqrt(9.81 / D) * a_r
+
+
+def test_default_drift_filter_frequency_response():
+    # with the default drift time tau the correction velocity is -G e [i w tau/(1 + i w tau)]^2
+    # (high-passed error, leaky integral): at the wave period, tau = 2 T, amplitude
+    # (4 pi)^2/(1 + (4 pi)^2) = 0.9937 and a phase lead of 2 atan(1/(4 pi)) = 9.1 degrees
+    p = PistonPaddle(height=H, period=T, depth=D)
+    assert p.drift_time == pytest.approx(2 * T)
+    omega = 2 * math.pi / T
+    a_r = 0.01
+
+    def eta(t):
+        return p.target_elevation(t) + a_r * math.cos(omega * t)
+
+    ts, xs, us = run(p, eta, 30 * T, dt=1e-3)
+    correction = us - np.array([p.target_velocity(t) for t in ts])
+    last = ts > ts[-1] - 5 * T
+    # fit the correction to A cos(w t) + B sin(w t) over the last 5 periods
+    basis = np.column_stack([np.cos(omega * ts[last]), np.sin(omega * ts[last])])
+    (a_cos, b_sin), *_ = np.linalg.lstsq(basis, correction[last], rcond=None)
+    response = complex(a_cos, -b_sin) / (-math.sqrt(9.81 / D) * a_r)
+    wt = omega * p.drift_time
+    expected = (1j * wt / (1 + 1j * wt)) ** 2
+    assert abs(response) == pytest.approx(abs(expected), abs=2e-3)
+    assert math.degrees(np.angle(response)) == pytest.approx(math.degrees(np.angle(expected)),
+                                                              abs=0.3)
+    assert math.degrees(np.angle(expected)) == pytest.approx(9.1, abs=0.05)
 
 
 def test_checkpoint_round_trip_continues_identically():

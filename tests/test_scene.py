@@ -343,7 +343,7 @@ def test_paddle_from_scene_and_fill_default_x_min():
     scene = flat_flume(0.326, 0.06, 1.3, 0.01, warn=False)
     paddle = scene.make_paddle()
     assert paddle.stroke == pytest.approx(0.06 / 0.99315, rel=1e-4)
-    assert paddle.ramp_time == pytest.approx(2.6) and paddle.drift_time == pytest.approx(13.0)
+    assert paddle.ramp_time == pytest.approx(2.6) and paddle.drift_time == pytest.approx(2.6)
     data = scene_to_dict(scene)
     del data["fluid"][0]["x_min"]
     again = scene_from_dict(data, warn=False)

@@ -132,7 +132,7 @@ def test_paddle_motion_reproduces_the_target_at_the_coupling_section(x_coupling)
                           component_phase=PHASES, x_coupling=x_coupling, depth=D, x0=x0,
                           absorption=False)
     assert paddle.reference_period == pytest.approx(1.3)
-    assert paddle.ramp_time == pytest.approx(2.6) and paddle.drift_time == pytest.approx(13.0)
+    assert paddle.ramp_time == pytest.approx(2.6) and paddle.drift_time == pytest.approx(2.6)
     t = 6.0 + np.arange(4 * 260) / 100.0  # after the ramp, 4 common periods
     motion = np.array([paddle.target_displacement(ti) for ti in t])
     freq, amp, _, _ = periodogram(t, motion)

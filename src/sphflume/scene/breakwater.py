@@ -26,6 +26,7 @@ from sphflume.scene.loader import scene_from_dict
 from sphflume.scene.model import DEFAULT_H_FACTOR, Scene
 from sphflume.waves.dispersion import wavelength
 from sphflume.waves.linear import stroke_for_height
+from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS
 
 __all__ = [
     "PAPER_GEOMETRY",
@@ -177,7 +178,7 @@ def composite_breakwater(
                    "x_max": x_wall}],
         "paddle": {"x0": 0.0, "z_min": 0.0, "z_max": max(wall_crest, d + 2.0 * H),
                    "wave": {"height": H, "period": T, "ramp_time": 2.0 * T,
-                            "absorption": absorption, "drift_time": 10.0 * T}},
+                            "absorption": absorption, "drift_time": DEFAULT_DRIFT_PERIODS * T}},
         "gauges": gauges,
         "probes": probes,
         "force_panels": [{"name": "wall", "start": [x_wall, mound_height],
@@ -271,7 +272,7 @@ def flat_flume(
     ``wave`` overrides fields of the paddle's wave (e.g. ``{"order": 2}``, or a series:
     ``{"type": "series", "file": ..., "x_coupling": ...}``, which drops H and T from the wave;
     H and T still size the flume, the bed behind the paddle, the default gauges and the ramp
-    and drift times 2 T and 10 T), and
+    and drift times 2 T and DEFAULT_DRIFT_PERIODS T), and
     ``base_dir`` is where a relative series file is read from.
     """
     num = _merge({"dx": dx, "h_factor": DEFAULT_H_FACTOR}, numerics)
@@ -302,7 +303,7 @@ def flat_flume(
         "paddle": {"x0": 0.0, "z_min": 0.0, "z_max": crest,
                    "wave": {"height": H, "period": T, "ramp_time": 2.0 * T,
                             "absorption": absorption, "drift_correction": drift_correction,
-                            "drift_time": 10.0 * T}},
+                            "drift_time": DEFAULT_DRIFT_PERIODS * T}},
         "gauges": [{"name": f"g{n}", "x": x} for n, x in enumerate(gauge_x)],
         "run": _merge({"end_time": end_time}, run),
     }

@@ -224,7 +224,7 @@ class Wave:
     absorption: bool = True
     absorption_gain: Literal["shallow_water", "transfer_function"] = "shallow_water"
     drift_correction: bool = True
-    drift_time: float | None = None  # resolved: 10 T (series: 10 peak periods)
+    drift_time: float | None = None  # resolved: 2 T (series: 2 peak periods)
 
     @property
     def target_height(self) -> float:

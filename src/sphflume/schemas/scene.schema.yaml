@@ -306,7 +306,7 @@ $defs:
             type: [number, "null"]
             exclusiveMinimum: 0
             default: null
-            description: "drift-correction time constant, s (null = 10 T; series: 10 peak periods)"
+            description: "drift-correction time constant, s (null = 2 T; series: 2 peak periods)"
         allOf:
           - if: {properties: {type: {const: regular}}}
             then: {required: [height, period]}

@@ -24,6 +24,7 @@ import numpy as np
 from sphflume.scene.breakwater import flat_flume
 from sphflume.waves.dispersion import wavenumber
 from sphflume.waves.linear import group_velocity
+from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS
 
 __all__ = ["run_flume", "harmonic_amplitudes", "bound_and_free", "modulation", "clean_window",
            "coupling_flume", "harmonic_flume", "second_harmonic_wavenumbers"]
@@ -105,7 +106,7 @@ def coupling_flume(record_file, periods, x_coupling: float, t_end: float, dx: fl
                       gauge_x=gauges,
                       wave={"type": "series", "file": str(record_file),
                             "x_coupling": float(x_coupling), "energy_fraction": energy_fraction,
-                            "ramp_time": ramp, "drift_time": 10.0 * period},
+                            "ramp_time": ramp, "drift_time": DEFAULT_DRIFT_PERIODS * period},
                       **kwargs)
 
 

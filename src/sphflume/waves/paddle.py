@@ -34,7 +34,8 @@ Model (all displacements relative to the rest position ``x0``):
 * Drift correction (our choice, documented here): the absorption displacement
   D = x_p - x_t obeys dD/dt = u_a - D/tau, and the error is high-passed by subtracting its
   running mean e_mean (de_mean/dt = (e - e_mean)/tau). Both use the time constant
-  tau = ``drift_time`` (default 10 wave periods). A constant elevation bias then produces a
+  tau = ``drift_time`` (default 2 wave periods; 10 let the paddle drift by a third of its
+  stroke in a closed flume, validation/absorption.py). A constant elevation bias then produces a
   displacement that peaks at G*E*tau/e (e = 2.718...) after tau and decays back to zero, so the
   mean paddle position returns to its origin; components with omega*tau >> 1 (the waves) pass
   almost unchanged (gain error about 1/(omega tau) in phase, 1/(omega tau)^2 in amplitude).
@@ -75,7 +76,7 @@ GENERATION_ORDERS = (1, 2)
 #: default ramp duration, in wave periods
 DEFAULT_RAMP_PERIODS = 2.0
 #: default drift-correction time constant, in wave periods
-DEFAULT_DRIFT_PERIODS = 10.0
+DEFAULT_DRIFT_PERIODS = 2.0
 
 
 def _ramp(t: float, ramp_time: float) -> tuple[float, float]:
@@ -102,7 +103,7 @@ class PistonPaddle:
     ``component_phase`` (rad; eta = a cos(2 pi f t + phase)), and ``x_coupling`` (m, default
     x0). Common: ``depth`` h at the paddle (m), ``x0`` rest position of the paddle face (m),
     ``ramp_time`` (s, default 2 reference periods), ``absorption`` (bool), ``drift_time`` tau
-    (s, default 10 reference periods; ``drift_correction=False`` turns the correction off),
+    (s, default 2 reference periods; ``drift_correction=False`` turns the correction off),
     ``absorption_gain`` ("shallow_water" or "transfer_function"), ``gravity`` g (m/s^2).
     State: ``time`` (s), ``offset`` D (m), ``error_mean`` (m).
     """
