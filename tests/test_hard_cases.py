@@ -20,7 +20,7 @@ from sphflume.flume.run import FlumeRun
 from sphflume.scene import write_scene
 from sphflume.scene.breakwater import composite_breakwater
 
-CASES = {"d0.326_H0.16": (0.326, 0.16, 4.5), "d0.186_H0.12": (0.186, 0.12, 6.0)}
+CASES = {"d0.326_H0.16": (0.326, 0.16, 5.5), "d0.186_H0.12": (0.186, 0.12, 6.0)}
 
 
 @pytest.fixture(scope="module", params=sorted(CASES))

@@ -99,23 +99,34 @@ def test_breakwater_force_panel_and_gauges(breakwater):
 def test_breakwater_fluid_lattice(breakwater):
     p = breakwater.fluid_particles()
     dx = 0.01
-    # cell-centred lattice: x, z are (i + 1/2) dx
-    assert np.allclose(np.round(p.x / dx - 0.5), p.x / dx - 0.5, atol=1e-9)
-    assert np.allclose(np.round(p.z / dx - 0.5), p.z / dx - 0.5, atol=1e-9)
+    dist = min_wall_distance(breakwater, p.x, p.z)
+    # cell-centred lattice: x, z are (i + 1/2) dx, except the nodes that were nearer than dx/2
+    # to a wall off the lattice lines (slope, berm) and were pushed out to dx/2 from it
+    on_lattice = (np.isclose(np.round(p.x / dx - 0.5), p.x / dx - 0.5, atol=1e-9)
+                  & np.isclose(np.round(p.z / dx - 0.5), p.z / dx - 0.5, atol=1e-9))
+    pushed = ~on_lattice
+    assert 0 < pushed.sum() < 40
+    assert np.allclose(dist[pushed], 0.5 * dx, rtol=1e-6)
+    assert np.all(p.x[pushed] > 3.62)  # only on the mound: the bed and paddle face are lattice lines
     assert p.x.min() == pytest.approx(0.005) and p.z.min() == pytest.approx(0.005)
     assert p.z.max() == pytest.approx(0.325)  # cell [0.32, 0.33] has its centre below 0.326
     assert p.x.max() < 4.363
     # nothing inside the mound, everything at least dx/2 from every wall and the paddle face
-    dist = min_wall_distance(breakwater, p.x, p.z)
-    assert dist.min() >= 0.5 * dx - 1e-12
+    assert dist.min() >= 0.5 * dx * (1 - 1e-6)
     assert np.any(np.abs(dist - 0.5 * dx) < 1e-12)
     on_slope = (p.x > 3.62) & (p.x < 4.163)
     assert np.all(p.z[on_slope] > (p.x[on_slope] - 3.62) / 3.0)
     assert np.all(p.z[p.x > 4.163] > 0.181)
-    # count against the wet area: d x_wall - slope triangle - berm block, over dx^2
-    area = 0.326 * 4.363 - 0.5 * 0.543 * 0.181 - 0.2 * 0.181
-    assert p.x.size == 13495
-    assert p.x.size == pytest.approx(area / dx**2, rel=0.015)
+    # no two particles closer than PUSHED_MIN_SPACING dx
+    from scipy.spatial import cKDTree
+    gap, _ = cKDTree(np.column_stack([p.x, p.z])).query(np.column_stack([p.x, p.z]), k=2)
+    assert gap[:, 1].min() >= 0.5 * dx * (1 - 1e-9)
+    # count against the area of the filled cells (up to z = 0.33 m): d x_wall - slope
+    # triangle - berm block, over dx^2; dropping the nodes within dx/2 of the mound instead of
+    # pushing them out left 38 fewer (0.36 % short, the strip along the mound)
+    area = 0.33 * 4.363 - 0.5 * 0.543 * 0.181 - 0.2 * 0.181
+    assert p.x.size == 13533
+    assert p.x.size == pytest.approx(area / dx**2, rel=0.002)
     # hydrostatic density under the Tait EOS
     b = breakwater.numerics.tait_b
     pressure = b * ((p.density / 1000.0) ** 7 - 1.0)
@@ -370,7 +381,7 @@ def test_cli_scene_breakwater(tmp_path, capsys):
     assert rc == 0
     scene = load_scene(out, warn=False)
     assert scene == composite_breakwater(0.326, 0.12, 1.3, 0.01, warn=False)
-    assert "13495 fluid particles" in capsys.readouterr().out
+    assert "13533 fluid particles" in capsys.readouterr().out
     assert cli_main(["scene", "check", str(out)]) == 0
     bad = tmp_path / "bad.yaml"
     bad.write_text("numerics: {dx: -1}\nwalls: []\nfluid: []\nrun: {end_time: 1}\n")

@@ -96,3 +96,16 @@ def test_write_all_tables(tmp_path, summaries):
     assert "raw signal" in (tmp_path / "table1_force_maxima_depth.md").read_text()
     # an empty series still gives a table saying so
     assert "no cases" in to_markdown(pd.DataFrame(), "t", "n")
+
+
+def test_a_case_without_waves_keeps_one_empty_row(summaries):
+    # no water reached the wall in the window (a case not in the paper, so no paper rows
+    # either): one row, n_waves 0, no values, instead of the case missing from the table
+    s = next(s for s in summaries if s["case"]["id"] == "d0.300_H0.12")
+    dry = {**s, "maxima": {"raw": {"total": {}, "minus_hydrostatic": {}},
+                           "lowpass": {"total": {}, "minus_hydrostatic": {}}}}
+    t1 = force_maxima_table([dry], "depth")
+    assert len(t1) == 1
+    row = t1.iloc[0]
+    assert row.case == "d0.300_H0.12" and row.maximum == "first" and row.n_waves == 0
+    assert pd.isna(row.ours_mean_N) and pd.isna(row.paper_mean_N)

@@ -75,7 +75,12 @@ def test_final_targets_exist_and_are_well_formed(smoke):
         table = pd.read_csv(wd / f"results/tables/{stem}.csv")
         want = {c["id"] for c in config["cases"] if series in c.get("series", [])}
         assert set(table["case"]) == want, stem
-        assert table["ours_mean_N"].notna().all() and (table["ours_mean_N"] > 0).all(), stem
+        # values where waves were found, none where not (see the next test)
+        found = table["n_waves"] > 0
+        assert table.loc[found, "ours_mean_N"].notna().all(), stem
+        assert (table.loc[found, "ours_mean_N"] > 0).all(), stem
+        assert table.loc[~found, "ours_mean_N"].isna().all(), stem
+        assert set(table.loc[found, "case"]) >= {"d0.326_H0.12"}, stem
         assert (table["dx_m"] == config["resolution"]["dx"]).all()
 
 
@@ -89,14 +94,21 @@ def test_case_summaries_match_the_config(smoke):
         assert s["case"]["H_m"] == pytest.approx(case["H"])
         assert s["analysis"]["window_s"] == pytest.approx(config["analysis"]["window"])
         assert s["run"]["dx_m"] == pytest.approx(config["resolution"]["dx"])
-        # at least one wave found in the window. (No physics here: at dx = 0.04 m the wall
-        # force of d = 0.326 m peaks below its still-water value.)
-        fmax = s["maxima"]["raw"]["total"]["fmax"]
-        assert fmax["n_waves"] >= 1
-        assert math.isfinite(fmax["max_N"]) and fmax["max_N"] > 0
         assert s["hydrostatic_force_N"] > 0
         per_wave = pd.read_csv(wd / f"results/cases/{case['id']}/per_wave.csv")
         assert len(per_wave) >= 1
+        if case["d"] > 0.3:
+            # a wave found in the window. (No physics here: at dx = 0.04 m the wall force of
+            # d = 0.326 m peaks below its still-water value.)
+            fmax = s["maxima"]["raw"]["total"]["fmax"]
+            assert fmax["n_waves"] >= 1
+            assert math.isfinite(fmax["max_N"]) and fmax["max_N"] > 0
+        else:
+            # d = 0.206 m: 25 mm of water over the berm, less than one particle at dx = 0.04 m;
+            # no water reaches the wall in 3 s (measured: the force is 0 throughout, to 5 s
+            # too), so no wave, and the summary says so instead of failing
+            assert "fmax" not in s["maxima"]["raw"]["total"]
+            assert (per_wave["n_maxima"] == 0).all() and (per_wave["F_max"] == 0).all()
 
 
 def test_forces_nc_has_units_and_long_names(smoke):

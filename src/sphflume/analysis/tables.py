@@ -138,11 +138,14 @@ def force_maxima_table(summaries: list[dict], series: str, *, signal: str = "raw
         block = summary_value(s, "maxima", signal, force) or {}
         alt = summary_value(s, "maxima", other, force) or {}
         prow = _paper_rows(paper, series, c["d_m"], c["H_m"]).set_index("maximum")
-        names = [m for m in ("first", "second", "single") if m in block or m in prow.index]
+        # a case without a wave in its window (no water reached the wall) keeps a row, with
+        # n_waves 0 and no values
+        names = [m for m in ("first", "second", "single") if m in block or m in prow.index] \
+            or ["first"]
         for m in names:
             ours = block.get(m, {})
             row = {"case": c["id"], "d_m": c["d_m"], "H_m": c["H_m"], "maximum": m,
-                   "n_waves": ours.get("n_waves")}
+                   "n_waves": ours.get("n_waves", 0)}
             for stat in ("mean_N", "std_N", "max_N", "min_N"):
                 row[f"ours_{stat}"] = ours.get(stat)
             for stat in ("mean_N", "std_N", "max_N", "min_N"):

@@ -23,6 +23,7 @@ __all__ = [
     "side_of_segments",
     "fluid_normals",
     "on_fluid_side",
+    "push_to_distance",
 ]
 
 _CHUNK = 65536
@@ -79,6 +80,30 @@ def nearest_segment(px, pz, a, b) -> tuple[np.ndarray, np.ndarray]:
         index[start:stop] = j
         dist[start:stop] = d[np.arange(stop - start), j]
     return index, dist
+
+
+def push_to_distance(px, pz, a, b, distance) -> tuple[np.ndarray, np.ndarray]:
+    """Points moved away from their nearest segment until they are ``distance`` from it.
+
+    Each point p goes to c + distance (p - c)/|p - c|, with c its closest point on the nearest
+    segment (an end point near a vertex: the point moves radially from the vertex). Points on a
+    segment (|p - c| = 0) have no direction and are returned unchanged.
+    """
+    px = np.asarray(px, dtype=float).ravel()
+    pz = np.asarray(pz, dtype=float).ravel()
+    if px.size == 0 or len(a) == 0:
+        return px.copy(), pz.copy()
+    j, dist = nearest_segment(px, pz, a, b)
+    a = np.asarray(a, dtype=float)[j]
+    b = np.asarray(b, dtype=float)[j]
+    d = b - a
+    length2 = np.sum(d * d, axis=1)
+    s = np.clip(((px - a[:, 0]) * d[:, 0] + (pz - a[:, 1]) * d[:, 1])
+                / np.where(length2 > 0.0, length2, 1.0), 0.0, 1.0)
+    cx = a[:, 0] + s * d[:, 0]
+    cz = a[:, 1] + s * d[:, 1]
+    scale = np.where(dist > 0.0, distance / np.where(dist > 0.0, dist, 1.0), 1.0)
+    return cx + (px - cx) * scale, cz + (pz - cz) * scale
 
 
 def fluid_normals(vertices, fluid_side: str) -> np.ndarray:

@@ -9,6 +9,15 @@ and x_max, above the lowest wall vertex), on the fluid side of its nearest wall 
 from every wall and block.
 A cell is filled when its centre is below the level, so the water volume per column is within
 dx/2 of the exact one.
+
+Nodes on the fluid side but nearer than the clearance to a wall (by less than dx/2: all of
+them at the default clearance dx/2) are not dropped: they are pushed out to the clearance, away from their closest wall point (:func:`push_to_wall_clearance`),
+and kept where they then lie in their region, at the clearance from every wall and at least
+``PUSHED_MIN_SPACING * dx`` from every other particle. A wall on a lattice line (a flat bed, the
+paddle face) has no such nodes; a wall off the lattice lines (a slope, a berm between two
+lattice rows) would otherwise lose a strip of water up to the clearance wide, which the fluid
+fills in when it settles: 27 particles (0.011 m^2) at dx = 0.02 m in the paper's breakwater,
+and a still-water surface 2-5 mm low over the mound after settling, which then sloshed.
 """
 from __future__ import annotations
 
@@ -20,13 +29,19 @@ import numpy as np
 from sphflume.scene import geometry
 
 __all__ = [
+    "PUSHED_MIN_SPACING",
     "lattice_indices",
     "lattice_positions",
-    "region_indices",
+    "region_nodes",
+    "push_to_wall_clearance",
     "hydrostatic_density",
     "FluidParticles",
     "scene_fluid_particles",
 ]
+
+
+#: smallest distance, in dx, from a node pushed out to the wall clearance to any other particle
+PUSHED_MIN_SPACING = 0.5
 
 
 def lattice_indices(x_min, x_max, z_min, z_max, dx, origin=(0.0, 0.0)):
@@ -57,19 +72,64 @@ def lattice_positions(i, j, dx, origin=(0.0, 0.0)):
     return x, z
 
 
-def region_indices(box, dx, origin, segments=None, clearance=0.0):
-    """Lattice indices inside ``box`` = (x_min, x_max, z_min, z_max) on the fluid side of walls.
+def region_nodes(box, dx, origin, segments=None, clearance=0.0):
+    """Lattice nodes inside ``box`` = (x_min, x_max, z_min, z_max) on the fluid side of walls.
 
-    ``segments`` = (a, b, side_sign) of all walls (see :meth:`Scene.wall_segments`) or None;
-    nodes closer than ``clearance`` (m) to any segment are dropped.
+    ``segments`` = (a, b, side_sign) of all walls (see :meth:`Scene.wall_segments`) or None.
+    Returns (i, j, x, z): the node indices and the particle positions, which are the node
+    positions except for nodes between ``clearance`` - dx/2 and ``clearance`` (m) from a wall:
+    those are pushed out to it or dropped (:func:`push_to_wall_clearance`); nearer ones are
+    dropped.
     """
     i, j = lattice_indices(*box, dx=dx, origin=origin)
-    if segments is None or i.size == 0:
-        return i, j
     x, z = lattice_positions(i, j, dx, origin)
+    if segments is None or i.size == 0:
+        return i, j, x, z
     a, b, side = segments
     keep = geometry.on_fluid_side(x, z, a, b, side, min_distance=clearance)
-    return i[keep], j[keep]
+    # within half a spacing of the clearance (all of it at the default dx/2): a larger
+    # clearance still drops the rows it was set to drop
+    band = max(clearance - 0.5 * dx, 0.0)
+    near = ~keep & geometry.on_fluid_side(x, z, a, b, side, min_distance=band)
+    if band > 0.0:
+        near &= geometry.nearest_segment(x, z, a, b)[1] > band * (1 + 1e-9)
+    if clearance <= 0.0 or not np.any(near):
+        return i[keep], j[keep], x[keep], z[keep]
+    xn, zn, ok = push_to_wall_clearance(x[near], z[near], x[keep], z[keep], box, segments,
+                                        clearance, PUSHED_MIN_SPACING * dx)
+    i = np.concatenate([i[keep], i[near][ok]])
+    j = np.concatenate([j[keep], j[near][ok]])
+    return i, j, np.concatenate([x[keep], xn[ok]]), np.concatenate([z[keep], zn[ok]])
+
+
+def push_to_wall_clearance(x, z, x_fixed, z_fixed, box, segments, clearance, min_spacing):
+    """Move points nearer than ``clearance`` to a wall out to it; which of them to keep.
+
+    Each point moves away from its closest wall point until it is ``clearance`` from it
+    (:func:`sphflume.scene.geometry.push_to_distance`). A moved point is kept when it is
+    inside ``box`` (x_min <= x < x_max, z_min <= z < z_max), at least ``clearance`` (to
+    1e-6) from every wall, and at least ``min_spacing`` from the fixed points and from the
+    moved points kept before it. Returns (x_moved, z_moved, keep).
+    """
+    from scipy.spatial import cKDTree  # nearest-neighbour queries on a few thousand points
+
+    a, b, side = segments
+    xn, zn = geometry.push_to_distance(x, z, a, b, clearance)
+    x_min, x_max, z_min, z_max = box
+    ok = ((xn >= x_min) & (xn < x_max) & (zn >= z_min) & (zn < z_max)
+          & geometry.on_fluid_side(xn, zn, a, b, side, min_distance=clearance * (1 - 1e-6)))
+    if x_fixed.size and np.any(ok):
+        gap, _ = cKDTree(np.column_stack([x_fixed, z_fixed])).query(
+            np.column_stack([xn, zn]), k=1)
+        ok &= gap >= min_spacing * (1 - 1e-9)
+    kept: list[int] = []
+    for k in np.flatnonzero(ok):
+        if any(math.hypot(xn[k] - xn[m], zn[k] - zn[m]) < min_spacing * (1 - 1e-9)
+               for m in kept):
+            ok[k] = False
+        else:
+            kept.append(int(k))
+    return xn, zn, ok
 
 
 def hydrostatic_density(z, water_level, rest_density, sound_speed, gravity):
@@ -106,29 +166,28 @@ def scene_fluid_particles(scene) -> FluidParticles:
     clearance = num.wall_clearance * dx
     z_floor = float(np.min(segments[0][:, 1].tolist() + segments[1][:, 1].tolist()))
     seen: set[tuple[int, int]] = set()
-    all_i, all_j, all_r, all_surface = [], [], [], []
+    all_x, all_z, all_r, all_surface = [], [], [], []
     for index, region in enumerate(scene.fluid):
         if region.type == "rectangle":
             box = (region.x_min, region.x_max, region.z_min, region.z_max)
         else:
             box = (region.x_min, region.x_max, min(z_floor, scene.domain.z_min), region.level)
-        i, j = region_indices(box, dx, origin, segments, clearance)
+        i, j, x, z = region_nodes(box, dx, origin, segments, clearance)
         if scene.blocks:  # blocks are solids: no water inside or within the clearance
-            keep = ~scene.in_blocks(*lattice_positions(i, j, dx, origin), clearance)
-            i, j = i[keep], j[keep]
+            keep = ~scene.in_blocks(x, z, clearance)
+            i, j, x, z = i[keep], j[keep], x[keep], z[keep]
         if seen:
             fresh = np.array([(a, b) not in seen for a, b in zip(i.tolist(), j.tolist())],
                              dtype=bool)
-            i, j = i[fresh], j[fresh]
+            i, j, x, z = i[fresh], j[fresh], x[fresh], z[fresh]
         if index < len(scene.fluid) - 1:
             seen.update(zip(i.tolist(), j.tolist()))
-        all_i.append(i)
-        all_j.append(j)
+        all_x.append(x)
+        all_z.append(z)
         all_r.append(np.full(i.size, index, dtype=np.int64))
         all_surface.append(np.full(i.size, region.surface, dtype=float))
-    i = np.concatenate(all_i)
-    j = np.concatenate(all_j)
-    x, z = lattice_positions(i, j, dx, origin)
+    x = np.concatenate(all_x)
+    z = np.concatenate(all_z)
     surface = np.concatenate(all_surface)
     density = hydrostatic_density(z, surface, num.rest_density, num.sound_speed, num.gravity)
     return FluidParticles(x=x, z=z, density=density, region=np.concatenate(all_r))
