@@ -37,7 +37,12 @@ def still_run(tmp_path_factory):
     "pressures are 0.6-0.9 of hydrostatic, least near the surface. With the earlier lattice "
     "(nodes within dx/2 of the mound dropped) the 0.3-1 s mean was 101.1 (-2 %, the test "
     "passed) but 82.7 over 1-2 s: that pass was the window. wall_model consistent_corners: "
-    "93.2, 89.7, 84.6 (-10 ... -18 %)"))
+    "93.2, 89.7, 84.6 (-10 ... -18 %). Not a resolution effect: at dx = 0.01 m (14 rows over "
+    "the berm) 88.6 N/m over 0.3-1 s and 85.5 over 1-1.5 s (-14, -17 %). The particle "
+    "pressures are shifted by an almost uniform -100 to -200 Pa against rho0 g (h - z) with h "
+    "the still-water level, over the deep part of the flume too (and in the still tank, whose "
+    "test measures from the top particle row and so sees 3-4 %): the wall force lacks that "
+    "offset times the wetted height (~100 Pa x 0.145 m)"))
 def test_still_water_wall_force_is_hydrostatic(still_run):
     ds = still_run
     t = ds.time.values
