@@ -37,7 +37,7 @@ from sphflume.scene.breakwater import flat_flume
 from sphflume.validation.waves import run_flume
 from sphflume.waves.dispersion import wavelength
 from sphflume.waves.linear import group_velocity
-from sphflume.waves.paddle import PistonPaddle
+from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS, PistonPaddle
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.06, 1.3
 RAMP_PERIODS, RUN_PERIODS = 2, 20
@@ -105,7 +105,8 @@ def main(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=1, help="threads per run (two runs at once)")
     ap.add_argument("--out", type=Path, default=Path("validation/out/absorption"))
     ap.add_argument("--drift-periods", type=float, default=None,
-                    help="drift-correction time constant in periods (default: the paddle's, 10)")
+                    help="drift-correction time constant in periods "
+                         f"(default: the paddle's, {DEFAULT_DRIFT_PERIODS:g})")
     ap.add_argument("--replot", action="store_true",
                     help="analyse the forces files already in --out instead of running")
     args = ap.parse_args(argv)
@@ -125,8 +126,9 @@ def main(argv=None) -> int:
     set_up = RAMP_PERIODS * PERIOD + 2.0 * length / float(group_velocity(PERIOD, DEPTH))
     first = math.ceil(set_up / PERIOD)
     summary = {"dx_m": args.dx, "flume_length_m": length, "set_up_period": first,
-               "drift_periods": args.drift_periods or 10.0, "runs": {}}
+               "drift_periods": args.drift_periods or DEFAULT_DRIFT_PERIODS, "runs": {}}
     table = {}
+    stroke = PistonPaddle(height=HEIGHT, period=PERIOD, depth=DEPTH).stroke
     for (path, wall), tag in zip(results, ("absorbing", "reflecting")):
         ds = xr.open_dataset(path, decode_timedelta=False)
         centres, energy = wave_energy(ds, length)
@@ -136,7 +138,6 @@ def main(argv=None) -> int:
         t = ds.time.values
         paddle = ds.paddle_position.values
         last = t >= t[-1] - 5 * PERIOD
-        stroke = PistonPaddle(height=HEIGHT, period=PERIOD, depth=DEPTH).stroke
         mean_position = float(paddle[last].mean())
         table[f"paddle_mean_{tag}_m"] = [
             float(paddle[(t >= k * PERIOD) & (t < (k + 1) * PERIOD)].mean())

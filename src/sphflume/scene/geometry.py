@@ -22,6 +22,8 @@ __all__ = [
     "nearest_segment",
     "side_of_segments",
     "fluid_normals",
+    "fluid_side_and_distance",
+    "at_least",
     "on_fluid_side",
     "push_to_distance",
 ]
@@ -47,15 +49,18 @@ def point_segment_distance(px, pz, a, b) -> np.ndarray:
     b = np.asarray(b, dtype=float).reshape(-1, 2)
     dx = b[:, 0] - a[:, 0]
     dz = b[:, 1] - a[:, 1]
-    length2 = dx * dx + dz * dz
-    safe = np.where(length2 > 0.0, length2, 1.0)
     rx = px - a[:, 0]
     rz = pz - a[:, 1]
-    s = np.clip((rx * dx + rz * dz) / safe, 0.0, 1.0)
-    s = np.where(length2 > 0.0, s, 0.0)
-    ex = rx - s * dx
-    ez = rz - s * dz
-    return np.hypot(ex, ez)
+    s = _closest_parameter(rx, rz, dx, dz)
+    return np.hypot(rx - s * dx, rz - s * dz)
+
+
+def _closest_parameter(rx, rz, dx, dz):
+    """s = clamp((r.d)/|d|^2, 0, 1) of the closest point a + s d of a segment a -> a + d to a
+    point a + r (0 for zero-length segments); broadcasts."""
+    length2 = dx * dx + dz * dz
+    s = np.clip((rx * dx + rz * dz) / np.where(length2 > 0.0, length2, 1.0), 0.0, 1.0)
+    return np.where(length2 > 0.0, s, 0.0)
 
 
 def side_of_segments(px, pz, a, b) -> np.ndarray:
@@ -95,11 +100,8 @@ def push_to_distance(px, pz, a, b, distance) -> tuple[np.ndarray, np.ndarray]:
         return px.copy(), pz.copy()
     j, dist = nearest_segment(px, pz, a, b)
     a = np.asarray(a, dtype=float)[j]
-    b = np.asarray(b, dtype=float)[j]
-    d = b - a
-    length2 = np.sum(d * d, axis=1)
-    s = np.clip(((px - a[:, 0]) * d[:, 0] + (pz - a[:, 1]) * d[:, 1])
-                / np.where(length2 > 0.0, length2, 1.0), 0.0, 1.0)
+    d = np.asarray(b, dtype=float)[j] - a
+    s = _closest_parameter(px - a[:, 0], pz - a[:, 1], d[:, 0], d[:, 1])
     cx = a[:, 0] + s * d[:, 0]
     cz = a[:, 1] + s * d[:, 1]
     scale = np.where(dist > 0.0, distance / np.where(dist > 0.0, dist, 1.0), 1.0)
@@ -124,25 +126,36 @@ def fluid_normals(vertices, fluid_side: str) -> np.ndarray:
     raise ValueError(f"fluid_side must be 'left' or 'right', got {fluid_side!r}")
 
 
-def on_fluid_side(px, pz, a, b, side_sign, min_distance: float = 0.0) -> np.ndarray:
-    """Boolean mask of the points on the fluid side of their nearest segment.
+def fluid_side_and_distance(px, pz, a, b, side_sign) -> tuple[np.ndarray, np.ndarray]:
+    """(inside, distance) of each point: on the fluid side of its nearest segment (strictly:
+    not on its line), and the distance to that segment (inf without segments).
 
     ``a``, ``b``: (m, 2) segments of all walls together; ``side_sign``: (m,) +1 where the
-    segment's fluid is on its left, -1 where on its right. Points closer than ``min_distance``
-    to any segment, or exactly on the line of their nearest segment, are excluded.
+    segment's fluid is on its left, -1 where on its right.
     """
     px = np.asarray(px, dtype=float).ravel()
     pz = np.asarray(pz, dtype=float).ravel()
     side_sign = np.asarray(side_sign, dtype=float).ravel()
     if len(a) == 0:
-        return np.ones(px.size, dtype=bool)
+        return np.ones(px.size, dtype=bool), np.full(px.size, np.inf)
     j, dist = nearest_segment(px, pz, a, b)
-    a = np.asarray(a, dtype=float)
-    b = np.asarray(b, dtype=float)
-    aj = a[j]
-    bj = b[j]
+    aj = np.asarray(a, dtype=float)[j]
+    bj = np.asarray(b, dtype=float)[j]
     cross = (bj[:, 0] - aj[:, 0]) * (pz - aj[:, 1]) - (bj[:, 1] - aj[:, 1]) * (px - aj[:, 0])
-    inside = cross * side_sign[j] > 0.0
-    # tolerance: lattice points exactly at the clearance (a bed on a lattice line) are kept
-    tol = 1e-9 * max(min_distance, 1e-12)
-    return inside & (dist >= min_distance - tol)
+    return cross * side_sign[j] > 0.0, dist
+
+
+def at_least(dist, min_distance: float) -> np.ndarray:
+    """dist >= min_distance, with a relative tolerance of 1e-9 (lattice points exactly at the
+    clearance, e.g. a bed on a lattice line, count as at it)."""
+    return dist >= min_distance - 1e-9 * max(min_distance, 1e-12)
+
+
+def on_fluid_side(px, pz, a, b, side_sign, min_distance: float = 0.0) -> np.ndarray:
+    """Boolean mask of the points on the fluid side of their nearest segment.
+
+    Points closer than ``min_distance`` to any segment, or exactly on the line of their
+    nearest segment, are excluded (see :func:`fluid_side_and_distance`).
+    """
+    inside, dist = fluid_side_and_distance(px, pz, a, b, side_sign)
+    return inside & at_least(dist, min_distance)

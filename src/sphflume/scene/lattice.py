@@ -86,13 +86,14 @@ def region_nodes(box, dx, origin, segments=None, clearance=0.0):
     if segments is None or i.size == 0:
         return i, j, x, z
     a, b, side = segments
-    keep = geometry.on_fluid_side(x, z, a, b, side, min_distance=clearance)
+    inside, dist = geometry.fluid_side_and_distance(x, z, a, b, side)
+    keep = inside & geometry.at_least(dist, clearance)
     # within half a spacing of the clearance (all of it at the default dx/2): a larger
     # clearance still drops the rows it was set to drop
     band = max(clearance - 0.5 * dx, 0.0)
-    near = ~keep & geometry.on_fluid_side(x, z, a, b, side, min_distance=band)
+    near = inside & ~keep
     if band > 0.0:
-        near &= geometry.nearest_segment(x, z, a, b)[1] > band * (1 + 1e-9)
+        near &= dist > band * (1 + 1e-9)
     if clearance <= 0.0 or not np.any(near):
         return i[keep], j[keep], x[keep], z[keep]
     xn, zn, ok = push_to_wall_clearance(x[near], z[near], x[keep], z[keep], box, segments,

@@ -300,8 +300,8 @@ class Solver:
             h, prm.laminar_viscosity, self.wall_mass, prm.rest_density, c0,
             prm.sound_speed_coef / 10.0, prm.gravity, prm.still_water_level,
             prm.still_water_depth, prm.barrier_range_dx * prm.dx, self._ghost_table,
-            self._end_table, prm.kernel_correction, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz,
-            self.m_zz, self.drho_dt)
+            self._end_table, prm.kernel_correction, self.ax, self.az, self.pax, self.paz,
+            self.m_xx, self.m_xz, self.m_zz, self.drho_dt)
         if prm.sps:
             delta2 = prm.dx * prm.dx
             equations.sps_stress(n, self.rho, self.dudx, self.dudz, self.dwdx, self.dwdz,
