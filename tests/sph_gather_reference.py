@@ -14,7 +14,7 @@ def gather_fluid_fluid_rates(
     cell, cell_start, nx, nz,
     h, laminar_viscosity, artificial_alpha, xsph_epsilon, want_gradients,
     diffusion_delta, ref_sound_speed, rest_density, gravity,
-    drho_dt, ax, az, pax, paz, m_xx_out, m_xz_out, m_zz_out,
+    drho_dt, ax, az, pax, paz, m_xx_out, m_xz_out, m_zz_out, gamma_x, gamma_z,
     dudx, dudz, dwdx, dwdz, xsph_u, xsph_w, visc_max,
 ):
     """Fluid-fluid rates for the first n (active, cell-sorted) fluid particles.
@@ -64,6 +64,8 @@ def gather_fluid_fluid_rates(
         m_xx = 0.0
         m_xz = 0.0
         m_zz = 0.0
+        g_x = 0.0
+        g_z = 0.0
         for jz in range(max(cz - 1, 0), min(cz + 2, nz)):
             start, end = row_span(cell_start, jz * nx, cx, nx)
             for b in range(start, end):
@@ -91,6 +93,8 @@ def gather_fluid_fluid_rates(
                 m_xx -= vf * rx * rx
                 m_xz -= vf * rx * rz
                 m_zz -= vf * rz * rz
+                g_x += volb * gx
+                g_z += volb * gz
                 # Morris laminar viscosity and the viscous time-step term
                 vr = vx * rx + vz * rz
                 denom = r2 + eta2
@@ -136,6 +140,8 @@ def gather_fluid_fluid_rates(
         m_xx_out[a] = m_xx
         m_xz_out[a] = m_xz
         m_zz_out[a] = m_zz
+        gamma_x[a] = g_x
+        gamma_z[a] = g_z
         visc_max[a] = vmax
         if want_gradients:
             dudx[a] = g_uxx

@@ -31,19 +31,14 @@ def still_run(tmp_path_factory):
     return xr.open_dataset(out, decode_timedelta=False)
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "measured at dx = 0.02 m (7 particles over the berm): the mean wall force over 0.3-1 s is "
-    "88.8 N/m against 103.1 (-14 %); over 1-2 s 84.3, over 2-3 s 78.2 (-18, -24 %). The probe "
-    "pressures are 0.6-0.9 of hydrostatic, least near the surface. With the earlier lattice "
-    "(nodes within dx/2 of the mound dropped) the 0.3-1 s mean was 101.1 (-2 %, the test "
-    "passed) but 82.7 over 1-2 s: that pass was the window. wall_model consistent_corners: "
-    "93.2, 89.7, 84.6 (-10 ... -18 %). Not a resolution effect: at dx = 0.01 m (14 rows over "
-    "the berm) 88.6 N/m over 0.3-1 s and 85.5 over 1-1.5 s (-14, -17 %). The particle "
-    "pressures are shifted by an almost uniform -100 to -200 Pa against rho0 g (h - z) with h "
-    "the still-water level, over the deep part of the flume too (and in the still tank, whose "
-    "test measures from the top particle row and so sees 3-4 %): the wall force lacks that "
-    "offset times the wetted height (~100 Pa x 0.145 m)"))
 def test_still_water_wall_force_is_hydrostatic(still_run):
+    # measured at dx = 0.02 m (7 particles over the berm), 2 s run: +3.2 % over 0.3-1 s and
+    # +1.1 % over 1-2 s. It was -14 % and -18 % with the kernel gradient correction applied at
+    # the free surface too (the pressure field's zero dx/2 below the water; the same at
+    # dx = 0.01 m) and plain Shepard probes; the correction blended out at the surface alone
+    # gives +6.2 / +3.8 % (plain probes read high near the surface), with the probes'
+    # pressure carried hydrostatically +1.6 / -0.1 %, and not below 0 above the surface
+    # +3.2 / +1.1 %. Without the correction anywhere: +13 / +12 % (plain), +10 / +9 % (carried).
     ds = still_run
     t = ds.time.values
     force = ds.wall_force.isel(panel=0).values[t > 0.3]

@@ -133,12 +133,14 @@ def test_still_tank_is_at_rest(settled_tank):
 
 
 @pytest.mark.xfail(strict=False, reason=(
-    "measured 3.1-4.1 % (target 3 %) at dx = 0.02 m. Row-averaged particle pressures: the bulk "
-    "gradient is within 0.5 % of rho0 g; the bed row is 2 % low (it sits at the edge of the "
-    "dx/2 barrier, which carries part of its weight); the top four rows carry 55-95 % of the "
-    "hydrostatic gradient (the symmetric pressure term with the kernel truncated by the free "
-    "surface pushes them up), so the probe 3 rows below the surface reads +4 % against the "
-    "fitted zero-pressure level"))
+    "measured 6.5 % (target 3 %) at dx = 0.02 m against the fitted zero-pressure level, with "
+    "the kernel gradient correction blended out at the free surface (the default). Against "
+    "rho0 g (h - z) with h = 0.40 m from the fluid volume the probes read 60-72 Pa low in the "
+    "bulk (was 140-230 Pa with the correction at the surface too, which gave 3.1-4.1 % here: "
+    "a uniform offset with the right gradient), 124-237 Pa low in the bottom two rows (they "
+    "sit at the edge of the dx/2 barrier, which carries part of their weight) and 0 to +116 "
+    "Pa high over the top 3 cm (the gradient there is 34-77 % of rho0 g): the shape, not the "
+    "offset, fails now"))
 def test_still_tank_pressure_is_hydrostatic(settled_tank):
     solver, _ = settled_tank
     metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)

@@ -9,8 +9,8 @@ cases:
 resolution:
   profile: smoke
   dx: 0.04
-  end_time: 3.0          # s: 2.3 periods; 10-25 s of solver time per case on one core
+  end_time: 4.5          # s: 3.5 periods (the first wave reaches the wall at 3.5 s); 20-40 s of solver time per case on one core
 analysis:
-  window: [1.0, 3.0]     # s, inside the run: one wave per case
+  window: [2.5, 4.5]     # s, inside the run: one wave per case
 resources:
   threads: 1

@@ -1,5 +1,5 @@
 """Smoke test: the whole workflow really runs (no dry run) on the tiny config
-(tests/data/tiny_config.yaml: 2 cases, dx = 0.04 m, 3 s simulated, window 1-3 s) with the local
+(tests/data/tiny_config.yaml: 2 cases, dx = 0.04 m, 4.5 s simulated, window 2.5-4.5 s) with the local
 profile, as `make results` runs it.
 
 One module-scoped run feeds every test here: the final targets exist and are well-formed,
@@ -98,15 +98,16 @@ def test_case_summaries_match_the_config(smoke):
         per_wave = pd.read_csv(wd / f"results/cases/{case['id']}/per_wave.csv")
         assert len(per_wave) >= 1
         if case["d"] > 0.3:
-            # a wave found in the window. (No physics here: at dx = 0.04 m the wall force of
-            # d = 0.326 m peaks below its still-water value.)
+            # a wave found in the window. (No physics here: at dx = 0.04 m = H/3 the wave is
+            # damped to about 0.02 m at the toe; the first one reaches the wall at about 3.5 s,
+            # where the force peaks at 120-145 N/m against 103 N/m still water.)
             fmax = s["maxima"]["raw"]["total"]["fmax"]
             assert fmax["n_waves"] >= 1
             assert math.isfinite(fmax["max_N"]) and fmax["max_N"] > 0
         else:
             # d = 0.206 m: 25 mm of water over the berm, less than one particle at dx = 0.04 m;
-            # no water reaches the wall in 3 s (measured: the force is 0 throughout, to 5 s
-            # too), so no wave, and the summary says so instead of failing
+            # no water reaches the wall (measured: the force is 0 throughout, to 5 s), so no
+            # wave, and the summary says so instead of failing
             assert "fmax" not in s["maxima"]["raw"]["total"]
             assert (per_wave["n_maxima"] == 0).all() and (per_wave["F_max"] == 0).all()
 

@@ -5,15 +5,21 @@
   surface is the highest crossing of phi = 0.5 (linear interpolation between samples), the
   level where a flat, half-supported kernel sees half its volume filled. Elevation = surface -
   still-water level. A column with no water reads the bottom of the line.
-- Pressure probe: Shepard-normalised kernel interpolation of particle pressure at the point
-  (sph.interpolation). A probe whose volume fraction is below DRY_FRACTION has no fluid near
-  it: it reads 0 Pa and is flagged dry (never NaN).
+- Pressure probe: the particles' pressures carried hydrostatically to the height of the wall
+  point behind the probe (a force panel's probe, ``offset`` along the wall normal) or of the
+  probe itself (a free probe), Shepard-averaged with the kernel centred on the probe
+  (:func:`carried_pressure`, below). Plain interpolation is biased wherever the kernel sees
+  water on one side only: in the breakwater's still water at dx = 0.02 m the probes near the
+  surface read high (+4 ... +6 % on the wall force against the carried pressure). Above the
+  free surface (volume fraction below FREE_SURFACE_FRACTION) the carried pressure is not
+  allowed below 0. A probe whose volume fraction is below DRY_FRACTION has no fluid near it:
+  it reads 0 Pa and is flagged dry (never NaN).
 - Force panel: the probes' pressures times the length each stands for, summed (midpoint rule),
   N per metre of wall; positive when the fluid pushes on the wall.
 - Block: probes ``offset`` out from each face (midpoint rule along the face). The pressure is
   taken *at the face*: each particle's pressure is carried hydrostatically from its height to
   the face point's, p_face = sum_b V_b W_b [p_b + rho_b g (z_b - z_face)] / sum_b V_b W_b with
-  W_b centred on the probe (:func:`face_pressure`; the wall pressure of Adami, Hu & Adams 2012,
+  W_b centred on the probe (:func:`carried_pressure`; the wall pressure of Adami, Hu & Adams 2012,
   eq. 27, for a wall at rest). Plain interpolation would be biased on a horizontal face: the
   kernel there sees water on one side only, whose centroid lies away from the face: in the
   initial still water at offset dx = 0.025 m it reads 286 Pa (1.2 dx of head) low on a top
@@ -57,12 +63,13 @@ class Probes:
         panel_of = [""] * len(names)
         self.panel_slices = []
         weights = [np.zeros(px.size)]
-        xs, zs = [px], [pz]
+        xs, zs, zf = [px], [pz], [pz]
         start = px.size
         for panel in scene.force_panels:
             x, z = panel.probe_points()
             xs.append(x)
             zs.append(z)
+            zf.append(z - panel.offset * panel.normal[1])  # the wall point behind the probe
             weights.append(panel.weights())
             names += [f"{panel.name}_{k}" for k in range(x.size)]
             panel_of += [panel.name] * x.size
@@ -70,6 +77,7 @@ class Probes:
             start += x.size
         self.probe_x = np.concatenate(xs)
         self.probe_z = np.concatenate(zs)
+        self.probe_face_z = np.concatenate(zf)
         self.probe_weight = np.concatenate(weights)
         self.probe_name = names
         self.probe_panel = panel_of
@@ -122,9 +130,7 @@ class Probes:
         """(pressure Pa, dry flag int8) at every probe (free probes, then panel probes)."""
         if self.probe_x.size == 0:
             return np.zeros(0), np.zeros(0, dtype=np.int8)
-        p, fraction = interpolate(solver, self.probe_x, self.probe_z, field="p")
-        dry = fraction < DRY_FRACTION
-        p = np.where(dry, 0.0, p)
+        p, dry = carried_pressure(solver, self.probe_x, self.probe_z, self.probe_face_z)
         return p, dry.astype(np.int8)
 
     def block_forces(self, solver: Solver) -> tuple[np.ndarray, np.ndarray]:
@@ -138,20 +144,23 @@ class Probes:
         return np.array([np.sum(pressure[s] * self.probe_weight[s]) for s in self.panel_slices])
 
 
-def face_pressure(solver: Solver, px, pz, z_face) -> np.ndarray:
-    """Pressure (Pa) at wall points of height ``z_face`` seen from probes at (px, pz):
+def carried_pressure(solver: Solver, px, pz, z_face) -> tuple[np.ndarray, np.ndarray]:
+    """Pressure (Pa) at wall points of height ``z_face`` seen from probes at (px, pz), and the
+    dry flag (bool) of each probe:
 
         p_face = sum_b V_b W(r_probe - r_b) [p_b + rho_b g (z_b - z_face)] / sum_b V_b W(...)
 
     (Adami, Hu & Adams 2012, J. Comput. Phys. 231, eq. 27, for a wall at rest: the normal
     pressure gradient at a fixed wall is the hydrostatic one). Computed as <p + rho g z> -
     g z_face <rho> with two Shepard interpolations. 0 where the probe is dry (volume fraction
-    below DRY_FRACTION).
+    below DRY_FRACTION); not below 0 where the probe is above the free surface (volume fraction
+    below FREE_SURFACE_FRACTION, the gauges' surface): there a kernel that sees only the water
+    below would carry the top particles' pressure up past the surface into tension.
     """
     px = np.ascontiguousarray(px, dtype=np.float64)
     pz = np.ascontiguousarray(pz, dtype=np.float64)
     if px.size == 0:
-        return np.zeros(0)
+        return np.zeros(0), np.zeros(0, dtype=bool)
     prm = solver.params
     eos.update_pressure(solver.n_active, solver.rho, prm.rest_density, prm.stiffness,
                         prm.ref_sound_speed, solver.p, solver.c)
@@ -167,7 +176,14 @@ def face_pressure(solver: Solver, px, pz, z_face) -> np.ndarray:
                         solver.cell_start, g.x_min, g.z_min, g.size, g.nx, g.nz, h,
                         mean_rho, _)
     p = mean_carried - prm.gravity * np.asarray(z_face, dtype=float) * mean_rho
-    return np.where(fraction < DRY_FRACTION, 0.0, p)
+    p = np.where(fraction < FREE_SURFACE_FRACTION, np.maximum(p, 0.0), p)
+    dry = fraction < DRY_FRACTION
+    return np.where(dry, 0.0, p), dry
+
+
+def face_pressure(solver: Solver, px, pz, z_face) -> np.ndarray:
+    """The pressure of :func:`carried_pressure` alone (0 where the probe is dry)."""
+    return carried_pressure(solver, px, pz, z_face)[0]
 
 
 def surface_from_fraction(fraction: np.ndarray, z: np.ndarray) -> np.ndarray:

@@ -76,6 +76,7 @@ class Physics:
     artificial_alpha: float = 0.02
     density_diffusion: float = 0.1
     kernel_correction: bool = True
+    kernel_correction_at_surface: bool = False
     wall_model: str = "consistent"
     settle_time: float = 0.5
 

@@ -64,6 +64,7 @@ properties:
       artificial_alpha: {type: number, minimum: 0, maximum: 1, default: 0.02, description: Monaghan artificial viscosity alpha (paper 0)}
       density_diffusion: {type: number, minimum: 0, maximum: 1, default: 0.1, description: delta-SPH density diffusion delta (paper 0)}
       kernel_correction: {type: boolean, default: true, description: kernel gradient correction of the pressure term}
+      kernel_correction_at_surface: {type: boolean, default: false, description: "apply the kernel gradient correction at the free surface too (SPHysics 2D, the paper); false: blended out where the free surface, not a wall, truncates the kernel"}
       wall_model:
         type: string
         enum: [consistent, consistent_corners, monaghan_kos]

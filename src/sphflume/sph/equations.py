@@ -27,6 +27,18 @@ Formulas (DESIGN.md section 3; paper section 2; SPHysics 2D v2.2 where the paper
                particle a is multiplied by M_a^-1, M_a = -sum_b V_b r_ab (x) grad_a W_ab, which
                restores a linear pressure field's gradient where the kernel support is truncated
                (repulsive walls have no pressure particles, the free surface none above).
+               With the ghost wall terms it is blended out at the free surface (ours):
+               M_eff = (1 - s) M_a + s I, s = min(|gamma_a - Lambda_a| / Lambda(dx/2), 1),
+               gamma_a = sum_b V_b grad_a W_ab (zero with full support) and Lambda_a the ghost
+               terms' sum of Lambda(psi) n_j (equal to gamma_a where walls alone truncate the
+               support; fluid_wall_forces); Lambda(dx/2) is gamma of a flat free surface dx/2
+               above a lattice row. At a wall s ~ 0 (corrected: the ghosts carry P_a, so the
+               fluid-only M restores the wall-normal gradient); at the free surface s ~ 1: there
+               the corrected symmetric term, M_a^-1 amplifying the truncated sum's 2 P_a gamma_a,
+               puts the zero of pressure about dx/2 below the water's surface (still tank at dx
+               0.02 m: -140 ... -230 Pa against rho0 g (h - z), h from the fluid volume; blended:
+               -60 ... -70 Pa in the bulk). SPHysics 2D and the paper correct everywhere
+               (SolverParams.kernel_correction_at_surface).
 - artificial:  -sum_b m_b Pi_ab grad_a W_ab, Pi_ab = -alpha c_ab mu_ab / rho_ab for v_ab.r_ab < 0
                (Monaghan 1992); off (alpha = 0) in the paper's model.
 """
@@ -88,14 +100,15 @@ def fluid_fluid_rates(
     cell, cell_start, nx, nz,
     h, laminar_viscosity, artificial_alpha, xsph_epsilon, want_gradients,
     diffusion_delta, ref_sound_speed, rest_density, gravity,
-    drho_dt, ax, az, pax, paz, m_xx_out, m_xz_out, m_zz_out,
+    drho_dt, ax, az, pax, paz, m_xx_out, m_xz_out, m_zz_out, gamma_x, gamma_z,
     dudx, dudz, dwdx, dwdz, xsph_u, xsph_w, visc_max,
 ):
     """Fluid-fluid rates for the first n (active, cell-sorted) fluid particles.
 
     Writes (overwrites) drho_dt; ax, az (all but the pressure term); the uncorrected pressure
     acceleration pax, paz and the correction matrix M_a (m_xx, m_xz, m_zz), which
-    fluid_wall_forces completes with the wall terms; velocity gradients dudx.. when
+    fluid_wall_forces completes with the wall terms; the kernel-sum gradient
+    gamma_a = sum_b V_b grad_a W_ab (gamma_x, gamma_z); velocity gradients dudx.. when
     want_gradients (for SPS); the XSPH velocity correction when xsph_epsilon > 0; and, for the
     time step of Monaghan & Kos (1999), visc_max[a] = max_b |h v_ab.r_ab / (r^2 + eta^2)|.
     The per-particle factors come from particle_terms. Kernel gradient (Johnson et al. 1996):
@@ -118,7 +131,7 @@ def fluid_fluid_rates(
     # particle-major copies (one or two cache lines per particle instead of one per array:
     # a pair reads 12 values of b and adds 15 to it)
     inp = np.empty((n, 12))
-    acc = np.zeros((n, 16))
+    acc = np.zeros((n, 17))
     for a in prange(n):
         inp[a, 0] = x[a]
         inp[a, 1] = z[a]
@@ -179,6 +192,8 @@ def fluid_fluid_rates(
                         g_wzz = acc[a, 12]
                         s_xu = acc[a, 13]
                         s_xw = acc[a, 14]
+                        s_gmx = acc[a, 15]
+                        s_gmz = acc[a, 16]
                         # pairs (a, b): b after a in its row range, then b in the next row;
                         # first the list of those within 2h (no branch: a candidate is
                         # written, and kept by advancing the count), then the pairs. Indices
@@ -224,6 +239,10 @@ def fluid_fluid_rates(
                             acc[b, 5] -= vola * frr_xx
                             acc[b, 6] -= vola * frr_xz
                             acc[b, 7] -= vola * frr_zz
+                            s_gmx += volb * gx
+                            s_gmz += volb * gz
+                            acc[b, 15] -= vola * gx
+                            acc[b, 16] -= vola * gz
                             # Morris laminar viscosity (v_ab antisymmetric)
                             vr = vx * rx + vz * rz
                             denom = r2 + eta2
@@ -298,6 +317,8 @@ def fluid_fluid_rates(
                         acc[a, 12] = g_wzz
                         acc[a, 13] = s_xu
                         acc[a, 14] = s_xw
+                        acc[a, 15] = s_gmx
+                        acc[a, 16] = s_gmz
     for a in prange(n):
         drho_dt[a] = acc[a, 0]
         ax[a] = acc[a, 1]
@@ -314,6 +335,8 @@ def fluid_fluid_rates(
         dwdz[a] = acc[a, 12]
         xsph_u[a] = acc[a, 13]
         xsph_w[a] = acc[a, 14]
+        gamma_x[a] = acc[a, 15]
+        gamma_z[a] = acc[a, 16]
 
 
 @njit(cache=True, parallel=True, fastmath=True)
@@ -323,7 +346,7 @@ def fluid_wall_forces(
     nx, nz, x_min, z_min,
     cell_size, h, laminar_viscosity, wall_mass, rest_density, ref_sound_speed, beta, gravity,
     z_surface, still_water_depth, barrier_range, ghost_table, end_table, correct_pressure,
-    ax, az, pax, paz, m_xx, m_xz, m_zz, drho_dt,
+    surface_ref, ax, az, pax, paz, m_xx, m_xz, m_zz, gamma_x, gamma_z, drho_dt,
 ):
     """Wall terms for the n active fluid particles, then the final accelerations ax, az.
 
@@ -371,7 +394,12 @@ def fluid_wall_forces(
     3. Wall viscosity: the Morris term with the wall particle's velocity, mass ``wall_mass``
        and density rho0.
     Then the kernel gradient correction M_a^-1 is applied to the pressure term (when
-    ``correct_pressure`` and det M_a > CORRECTION_MIN_DET) and gravity added.
+    ``correct_pressure`` and det M_a > CORRECTION_MIN_DET) and gravity added. With
+    ``surface_ref`` > 0 (= Lambda(dx/2)) M_a is first blended towards the identity by
+    s = min(|gamma_a - Lambda_a| / surface_ref, 1), gamma_a = sum_b V_b grad_a W_ab from
+    fluid_fluid_rates and Lambda_a = sum_j lam_j n_j the ghost weights of terms 2 and 2b: the
+    part of the kernel truncation that the walls do not explain (the free surface); see the
+    module docstring.
     """
     support2 = 4.0 * h * h
     eta2 = 0.01 * h * h
@@ -394,6 +422,8 @@ def fluid_wall_forces(
         s_px = pax[a]
         s_pz = paz[a]
         s_drho = 0.0
+        s_lx = 0.0
+        s_lz = 0.0
         for jz in range(max(cz - 1, 0), min(cz + 2, nz)):
             start, end = row_span(w_cell_start, jz * nx, cx, nx)
             for k in range(start, end):
@@ -436,6 +466,8 @@ def fluid_wall_forces(
                         lam = phi * wghost[j] * wall_line_integral(psi, h, ghost_table)
                         s_px += ghost_p * lam * nxj
                         s_pz += ghost_p * lam * nzj
+                        s_lx += lam * nxj
+                        s_lz += lam * nzj
                         s_drho -= 2.0 * rhoa * lam * u_normal
                 end_spacing = wesp[j]
                 if end_spacing > 0.0:
@@ -452,6 +484,8 @@ def fluid_wall_forces(
                         s_drho -= 2.0 * rhoa * lam * (vx * nxj + vz * nzj)
                     s_px += ghost_p * lam * nxj
                     s_pz += ghost_p * lam * nzj
+                    s_lx += lam * nxj
+                    s_lz += lam * nzj
                 r = math.sqrt(r2)
                 f = kernel_gradient_factor(r, h)
                 visc = wall_mass * 4.0 * laminar_viscosity * (f * r2) / (
@@ -462,6 +496,13 @@ def fluid_wall_forces(
             mxx = m_xx[a]
             mxz = m_xz[a]
             mzz = m_zz[a]
+            if surface_ref > 0.0:
+                rx_t = gamma_x[a] - s_lx
+                rz_t = gamma_z[a] - s_lz
+                blend = min(math.sqrt(rx_t * rx_t + rz_t * rz_t) / surface_ref, 1.0)
+                mxx += blend * (1.0 - mxx)
+                mxz -= blend * mxz
+                mzz += blend * (1.0 - mzz)
             det = mxx * mzz - mxz * mxz
             if det > CORRECTION_MIN_DET:
                 inv = 1.0 / det

@@ -18,6 +18,7 @@ import numpy as np
 from sphflume.sph import eos, equations, integrator, neighbours
 from sphflume.sph.boundary import WallParticles
 from sphflume.sph.kernel import (DEFAULT_H_FACTOR, SUPPORT, wall_end_integral_table,
+                                 wall_line_integral,
                                  wall_line_integral_table)
 
 
@@ -51,6 +52,10 @@ class SolverParams:
     artificial_alpha: float = 0.02      #: Monaghan (1992) alpha; 0 in the paper's model
     xsph_epsilon: float = 0.0           #: XSPH epsilon (Monaghan 1989); 0 in the paper
     kernel_correction: bool = True      #: kernel gradient correction of the pressure term
+    #: apply it at the free surface too (SPHysics 2D, the paper); False: blended out where the
+    #: kernel support is truncated by the free surface rather than by walls (needs the ghost
+    #: wall terms, which tell the two apart; without them the correction applies everywhere)
+    kernel_correction_at_surface: bool = False
     density_diffusion: float = 0.1      #: delta of delta-SPH (0: off, the paper's model)
     wall_ghost_terms: bool = True       #: pressure-consistent walls (equations.fluid_wall_forces)
     wall_corner_terms: bool = False     #: corner-aware ghost terms at convex corners (with ghosts)
@@ -67,6 +72,7 @@ class SolverParams:
         artificial viscosity, no density diffusion, classic Monaghan & Kos walls of range 2h,
         no ghost wall terms; kernel gradient correction kept (the paper's "kernel correction")."""
         defaults = dict(artificial_alpha=0.0, density_diffusion=0.0, wall_ghost_terms=False,
+                        kernel_correction_at_surface=True,
                         barrier_range_dx=SUPPORT * kwargs.get("h_factor", DEFAULT_H_FACTOR))
         defaults.update(kwargs)
         return cls(**defaults)
@@ -163,7 +169,14 @@ class Solver:
         self.p_over_rho2, self.volume = np.zeros(n), np.zeros(n)
         self.txx_r2, self.txz_r2, self.tzz_r2 = np.zeros(n), np.zeros(n), np.zeros(n)
         self.m_xx, self.m_xz, self.m_zz = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.gamma_x, self.gamma_z = np.zeros(n), np.zeros(n)
         self._ghost_table = wall_line_integral_table(params.h_factor)
+        # reference truncation of a flat free surface dx/2 above a particle (the blend of the
+        # kernel gradient correction, equations.fluid_wall_forces); 0: correction everywhere
+        blended = (params.kernel_correction and params.wall_ghost_terms
+                   and not params.kernel_correction_at_surface)
+        self._surface_ref = (wall_line_integral(0.5 * params.dx, h, self._ghost_table)
+                             if blended else 0.0)
         self._wall_ghost_weight = (walls.ghost_weight.astype(np.float64) if params.wall_ghost_terms
                                    else np.zeros(walls.size))
         corners = params.wall_ghost_terms and params.wall_corner_terms
@@ -290,7 +303,7 @@ class Solver:
             h, prm.laminar_viscosity, prm.artificial_alpha, prm.xsph_epsilon, prm.sps,
             prm.density_diffusion, c0, prm.rest_density, prm.gravity,
             self.drho_dt, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz, self.m_zz,
-            self.dudx, self.dudz, self.dwdx, self.dwdz,
+            self.gamma_x, self.gamma_z, self.dudx, self.dudz, self.dwdx, self.dwdz,
             self.xsph_u, self.xsph_w, self.visc_max)
         equations.fluid_wall_forces(
             n, self.x, self.z, self.u, self.w, self.rho, self.p, self.c,
@@ -300,8 +313,9 @@ class Solver:
             h, prm.laminar_viscosity, self.wall_mass, prm.rest_density, c0,
             prm.sound_speed_coef / 10.0, prm.gravity, prm.still_water_level,
             prm.still_water_depth, prm.barrier_range_dx * prm.dx, self._ghost_table,
-            self._end_table, prm.kernel_correction, self.ax, self.az, self.pax, self.paz,
-            self.m_xx, self.m_xz, self.m_zz, self.drho_dt)
+            self._end_table, prm.kernel_correction, self._surface_ref, self.ax, self.az,
+            self.pax, self.paz, self.m_xx, self.m_xz, self.m_zz, self.gamma_x, self.gamma_z,
+            self.drho_dt)
         if prm.sps:
             delta2 = prm.dx * prm.dx
             equations.sps_stress(n, self.rho, self.dudx, self.dudz, self.dwdx, self.dwdz,
