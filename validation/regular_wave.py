@@ -10,7 +10,8 @@ reflection is back, giving a complex amplitude Z(x). Reported: the generated hei
 least-squares fit Z(x) = A exp(-i k x) (the phase slope) against linear dispersion.
 Acceptance (issue #4): height within 7 %, wavelength within 3 %.
 
-Usage: python validation/regular_wave.py [--dx 0.02] [--alpha A] [--delta D] [--threads N]
+Usage: python validation/regular_wave.py [--dx 0.02] [--alpha A] [--delta D] [--surface-correction]
+                                          [--threads N]
                                           [--out validation/out/regular_wave]
 ``--alpha`` / ``--delta`` override the artificial viscosity and the density diffusion (the
 scene's physics defaults otherwise). Writes scene.yaml, forces.nc, gauges.csv, summary.json and
@@ -48,6 +49,8 @@ def main(argv=None) -> int:
     ap.add_argument("--dx", type=float, default=0.02)
     ap.add_argument("--alpha", type=float, default=None)
     ap.add_argument("--delta", type=float, default=None)
+    ap.add_argument("--surface-correction", action="store_true",
+                    help="kernel gradient correction at the free surface too (before the blend)")
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/regular_wave"))
     args = ap.parse_args(argv)
@@ -60,6 +63,8 @@ def main(argv=None) -> int:
         physics["artificial_alpha"] = args.alpha
     if args.delta is not None:
         physics["density_diffusion"] = args.delta
+    if args.surface_correction:
+        physics["kernel_correction_at_surface"] = True
     # the front of the ramped wave train travels from t = 0, not from half the ramp: the
     # margin keeps the end-wall reflection out of the window (a first try without it had the
     # reflection at the far gauges in the second half of the window: heights modulated +-25 %

@@ -131,7 +131,8 @@ def fluid_fluid_rates(
     # particle-major copies (one or two cache lines per particle instead of one per array:
     # a pair reads 12 values of b and adds 15 to it)
     inp = np.empty((n, 12))
-    acc = np.zeros((n, 17))
+    # a's sums: 16 per particle (two cache lines), 17 with XSPH (its two sums after the rest)
+    acc = np.zeros((n, 17 if xsph_epsilon > 0.0 else 16))
     for a in prange(n):
         inp[a, 0] = x[a]
         inp[a, 1] = z[a]
@@ -190,10 +191,13 @@ def fluid_fluid_rates(
                         g_uxz = acc[a, 10]
                         g_wzx = acc[a, 11]
                         g_wzz = acc[a, 12]
-                        s_xu = acc[a, 13]
-                        s_xw = acc[a, 14]
-                        s_gmx = acc[a, 15]
-                        s_gmz = acc[a, 16]
+                        s_gmx = acc[a, 13]
+                        s_gmz = acc[a, 14]
+                        s_xu = 0.0
+                        s_xw = 0.0
+                        if xsph_epsilon > 0.0:
+                            s_xu = acc[a, 15]
+                            s_xw = acc[a, 16]
                         # pairs (a, b): b after a in its row range, then b in the next row;
                         # first the list of those within 2h (no branch: a candidate is
                         # written, and kept by advancing the count), then the pairs. Indices
@@ -241,8 +245,8 @@ def fluid_fluid_rates(
                             acc[b, 7] -= vola * frr_zz
                             s_gmx += volb * gx
                             s_gmz += volb * gz
-                            acc[b, 15] -= vola * gx
-                            acc[b, 16] -= vola * gz
+                            acc[b, 13] -= vola * gx
+                            acc[b, 14] -= vola * gz
                             # Morris laminar viscosity (v_ab antisymmetric)
                             vr = vx * rx + vz * rz
                             denom = r2 + eta2
@@ -300,8 +304,8 @@ def fluid_fluid_rates(
                                 wab = 2.0 * w_coef * (0.25 * q * q - q + 1.0) / rho_sum
                                 s_xu -= xsph_epsilon * mb * wab * vx
                                 s_xw -= xsph_epsilon * mb * wab * vz
-                                acc[b, 13] += xsph_epsilon * ma * wab * vx
-                                acc[b, 14] += xsph_epsilon * ma * wab * vz
+                                acc[b, 15] += xsph_epsilon * ma * wab * vx
+                                acc[b, 16] += xsph_epsilon * ma * wab * vz
                         acc[a, 0] = s_drho
                         acc[a, 1] = s_ax
                         acc[a, 2] = s_az
@@ -315,10 +319,11 @@ def fluid_fluid_rates(
                         acc[a, 10] = g_uxz
                         acc[a, 11] = g_wzx
                         acc[a, 12] = g_wzz
-                        acc[a, 13] = s_xu
-                        acc[a, 14] = s_xw
-                        acc[a, 15] = s_gmx
-                        acc[a, 16] = s_gmz
+                        acc[a, 13] = s_gmx
+                        acc[a, 14] = s_gmz
+                        if xsph_epsilon > 0.0:
+                            acc[a, 15] = s_xu
+                            acc[a, 16] = s_xw
     for a in prange(n):
         drho_dt[a] = acc[a, 0]
         ax[a] = acc[a, 1]
@@ -333,10 +338,14 @@ def fluid_fluid_rates(
         dudz[a] = acc[a, 10]
         dwdx[a] = acc[a, 11]
         dwdz[a] = acc[a, 12]
-        xsph_u[a] = acc[a, 13]
-        xsph_w[a] = acc[a, 14]
-        gamma_x[a] = acc[a, 15]
-        gamma_z[a] = acc[a, 16]
+        gamma_x[a] = acc[a, 13]
+        gamma_z[a] = acc[a, 14]
+        if xsph_epsilon > 0.0:
+            xsph_u[a] = acc[a, 15]
+            xsph_w[a] = acc[a, 16]
+        else:
+            xsph_u[a] = 0.0
+            xsph_w[a] = 0.0
 
 
 @njit(cache=True, parallel=True, fastmath=True)
