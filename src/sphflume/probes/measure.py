@@ -10,7 +10,8 @@
   probe itself (a free probe), Shepard-averaged with the kernel centred on the probe
   (:func:`carried_pressure`, below). Plain interpolation is biased wherever the kernel sees
   water on one side only: in the breakwater's still water at dx = 0.02 m the probes near the
-  surface read high (+4 ... +6 % on the wall force against the carried pressure). Above the
+  surface read high (wall force 109.5 / 107.0 N/m over 0.3-1 / 1-2 s against 104.7 / 103.0
+  with the carried pressure; hydrostatic 103.1). Above the
   free surface (volume fraction below FREE_SURFACE_FRACTION) the carried pressure is not
   allowed below 0. A probe whose volume fraction is below DRY_FRACTION has no fluid near it:
   it reads 0 Pa and is flagged dry (never NaN).
