@@ -13,8 +13,8 @@ from sph_gather_reference import gather_fluid_fluid_rates
 from sphflume.sph import equations
 from sphflume.validation.tanks import still_tank
 
-OUTPUTS = ("drho_dt ax az pax paz m_xx m_xz m_zz gamma_x gamma_z dudx dudz dwdx dwdz xsph_u xsph_w "
-           "visc_max").split()
+OUTPUTS = ("drho_dt ax az pax paz m_xx m_xz m_zz gamma_x gamma_z dudx dudz dwdx dwdz xsph_u "
+           "xsph_w visc_max").split()
 
 
 @pytest.fixture(scope="module")

@@ -50,7 +50,7 @@ def main(argv=None) -> int:
     ap.add_argument("--alpha", type=float, default=None)
     ap.add_argument("--delta", type=float, default=None)
     ap.add_argument("--surface-correction", action="store_true",
-                    help="kernel gradient correction at the free surface too (before the blend)")
+                    help="kernel gradient correction at the free surface too (the former model)")
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/regular_wave"))
     args = ap.parse_args(argv)

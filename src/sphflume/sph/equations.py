@@ -37,7 +37,7 @@ Formulas (DESIGN.md section 3; paper section 2; SPHysics 2D v2.2 where the paper
                the corrected symmetric term, M_a^-1 amplifying the truncated sum's 2 P_a gamma_a,
                puts the zero of pressure about dx/2 below the water's surface (still tank at dx
                0.02 m: -140 ... -230 Pa against rho0 g (h - z), h from the fluid volume; blended:
-               -60 ... -70 Pa in the bulk). SPHysics 2D and the paper correct everywhere
+               -60 ... -72 Pa in the bulk). SPHysics 2D and the paper correct everywhere
                (SolverParams.kernel_correction_at_surface).
 - artificial:  -sum_b m_b Pi_ab grad_a W_ab, Pi_ab = -alpha c_ab mu_ab / rho_ab for v_ab.r_ab < 0
                (Monaghan 1992); off (alpha = 0) in the paper's model.
