@@ -3,7 +3,8 @@ generated wave against linear wavemaker theory.
 
 The paper's flume depth and period (h = 0.326 m, T = 1.3 s) with H = 0.06 m, first-order piston
 with active absorption; gauges every 0.1 m from 0.5 m to 2.5 m (beyond two water depths from the
-paddle: out of its evanescent near field). Each record is fitted at omega over two periods
+paddle: out of its evanescent near field; ``--gauges-to 4.1`` reaches the issue's band of 1-2
+wavelengths, 2.02-4.05 m, and reports its mean height too). Each record is fitted at omega over two periods
 after the front (group velocity) has passed the farthest gauge and before the end-wall
 reflection is back, giving a complex amplitude Z(x). Reported: the generated height 2 |Z|
 (mean and spread over the gauges) against the target H, and the wavenumber from a
@@ -11,10 +12,11 @@ least-squares fit Z(x) = A exp(-i k x) (the phase slope) against linear dispersi
 Acceptance (issue #4): height within 7 %, wavelength within 3 %.
 
 Usage: python validation/regular_wave.py [--dx 0.02] [--alpha A] [--delta D] [--surface-correction]
-                                          [--threads N]
+                                          [--physics KEY=VALUE ...] [--gauges-to X] [--threads N]
                                           [--out validation/out/regular_wave]
-``--alpha`` / ``--delta`` override the artificial viscosity and the density diffusion (the
-scene's physics defaults otherwise). Writes scene.yaml, forces.nc, gauges.csv, summary.json and
+``--alpha`` / ``--delta`` override the artificial viscosity and the density diffusion, and
+``--physics KEY=VALUE`` any other physics field (e.g. ``sps=false``); the scene's physics
+defaults otherwise. Writes scene.yaml, forces.nc, gauges.csv, summary.json and
 regular_wave.png into --out, and prints the numbers.
 """
 from __future__ import annotations
@@ -26,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+import yaml
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
@@ -33,7 +36,7 @@ from sphflume.validation.waves import clean_window, harmonic_amplitudes, harmoni
 from sphflume.waves.dispersion import wavenumber
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.06, 1.3
-GAUGES = np.round(np.arange(0.5, 2.5 + 1e-9, 0.1), 6)
+GAUGE_SPACING = 0.1   # m; gauges from 0.5 m (beyond 1.5 h: out of the paddle's near field)
 HEIGHT_TOLERANCE, WAVELENGTH_TOLERANCE = 0.07, 0.03
 
 
@@ -51,13 +54,21 @@ def main(argv=None) -> int:
     ap.add_argument("--delta", type=float, default=None)
     ap.add_argument("--surface-correction", action="store_true",
                     help="kernel gradient correction at the free surface too (the former model)")
+    ap.add_argument("--physics", action="append", default=[], metavar="KEY=VALUE",
+                    help="any other physics field of the scene (YAML value), e.g. sps=false; "
+                         "repeatable")
+    ap.add_argument("--gauges-to", type=float, default=2.5, metavar="X",
+                    help="farthest gauge (m from the paddle; default 2.5). The issue's band is "
+                         "1-2 wavelengths (2.02-4.05 m): --gauges-to 4.1 lengthens the flume "
+                         "and the run (about 1.35x at dx = 0.012 m)")
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/regular_wave"))
     args = ap.parse_args(argv)
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
     ramp = 2.0 * PERIOD
-    t0, t1, _ = clean_window([PERIOD], DEPTH, GAUGES.max(), 1.0, ramp, duration=2 * PERIOD)
+    gauges = np.round(np.arange(0.5, args.gauges_to + 1e-9, GAUGE_SPACING), 6)
+    t0, t1, _ = clean_window([PERIOD], DEPTH, gauges.max(), 1.0, ramp, duration=2 * PERIOD)
     physics = {}
     if args.alpha is not None:
         physics["artificial_alpha"] = args.alpha
@@ -65,11 +76,16 @@ def main(argv=None) -> int:
         physics["density_diffusion"] = args.delta
     if args.surface_correction:
         physics["kernel_correction_at_surface"] = True
+    for item in args.physics:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            ap.error(f"--physics expects KEY=VALUE, got {item!r}")
+        physics[key.strip()] = yaml.safe_load(value)
     # the front of the ramped wave train travels from t = 0, not from half the ramp: the
     # margin keeps the end-wall reflection out of the window (a first try without it had the
     # reflection at the far gauges in the second half of the window: heights modulated +-25 %
     # with half a wavelength along the flume, a partly standing wave)
-    scene = harmonic_flume(HEIGHT, PERIOD, DEPTH, args.dx, 1, GAUGES.tolist(), t1,
+    scene = harmonic_flume(HEIGHT, PERIOD, DEPTH, args.dx, 1, gauges.tolist(), t1,
                            ramp_time=ramp, margin_time=0.5 * ramp + PERIOD,
                            physics=physics or None, warn=False)
     path = write_scene(scene, out / "scene.yaml")
@@ -81,31 +97,45 @@ def main(argv=None) -> int:
     inside = (t >= t0) & (t < t1)
     z = harmonic_amplitudes(t[inside], ds.gauge_elevation.values[:, inside], [1 / PERIOD])[:, 0]
     heights = 2.0 * np.abs(z)
-    k_fit = fitted_wavenumber(GAUGES, z)
+    k_fit = fitted_wavenumber(gauges, z)
     k_lin = float(wavenumber(PERIOD, DEPTH))
+    wavelength = 2.0 * math.pi / k_lin
+    # the issue's band: 1-2 linear wavelengths from the paddle, where the gauges reach it
+    band = (gauges >= wavelength - 1e-9) & (gauges <= 2.0 * wavelength + 1e-9)
+    band_height = float(heights[band].mean()) if band.any() else None
     height_error = float(heights.mean() / HEIGHT - 1.0)
     wavelength_error = float(k_lin / k_fit - 1.0)
-    passed = abs(height_error) <= HEIGHT_TOLERANCE and abs(wavelength_error) <= WAVELENGTH_TOLERANCE
+    # the criterion's height: the band's mean where it has gauges, else all gauges' mean
+    judged_error = height_error if band_height is None else band_height / HEIGHT - 1.0
+    passed = abs(judged_error) <= HEIGHT_TOLERANCE and abs(wavelength_error) <= WAVELENGTH_TOLERANCE
     summary = {
         "dx_m": args.dx, "particles": int(job.solver.n), "physics": physics,
-        "window_s": [t0, t1], "gauges_m": GAUGES.tolist(),
+        "window_s": [t0, t1], "gauges_m": gauges.tolist(),
         "height_mean_m": float(heights.mean()), "height_min_m": float(heights.min()),
         "height_max_m": float(heights.max()), "height_error": height_error,
-        "height_slope_per_m": float(np.polyfit(GAUGES, heights, 1)[0]),
+        "height_slope_per_m": float(np.polyfit(gauges, heights, 1)[0]),
+        "band_1_2_wavelengths_m": [float(gauges[band].min()), float(gauges[band].max())]
+        if band.any() else None,
+        "band_height_mean_m": band_height,
+        "band_height_error": None if band_height is None else band_height / HEIGHT - 1.0,
         "wavelength_fit_m": 2 * math.pi / k_fit, "wavelength_linear_m": 2 * math.pi / k_lin,
         "wavelength_error": wavelength_error, "passed": bool(passed),
         "wall_seconds": wall, "steps": int(result.steps)}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     lines = ["x_m,height_m,phase_rad"]
     lines += [f"{x:.3f},{hgt:.6g},{ph:.6g}" for x, hgt, ph in
-              zip(GAUGES, heights, np.unwrap(np.angle(z)))]
+              zip(gauges, heights, np.unwrap(np.angle(z)))]
     (out / "gauges.csv").write_text("\n".join(lines) + "\n")
     print(f"height {heights.mean() * 1e3:.2f} mm (target {HEIGHT * 1e3:.0f} mm, "
           f"{100 * height_error:+.1f} %; {heights.min() * 1e3:.2f}-{heights.max() * 1e3:.2f} mm "
           f"over the gauges, slope {1e3 * summary['height_slope_per_m']:+.2f} mm/m); "
           f"wavelength {2 * math.pi / k_fit:.3f} m (linear {2 * math.pi / k_lin:.3f} m, "
           f"{100 * wavelength_error:+.1f} %): {'PASS' if passed else 'FAIL'}; wall {wall:.0f} s")
-    plot(GAUGES, heights, z, k_lin, summary, out / "regular_wave")
+    if band_height is not None:
+        print(f"1-2 wavelengths from the paddle ({band.sum()} gauges, "
+              f"{gauges[band].min():.1f}-{gauges[band].max():.1f} m): height "
+              f"{band_height * 1e3:.2f} mm ({100 * (band_height / HEIGHT - 1):+.1f} %)")
+    plot(gauges, heights, z, k_lin, summary, out / "regular_wave")
     return 0 if passed else 1
 
 
