@@ -36,12 +36,12 @@ dryrun: $(STAMP)
 benchmark: $(STAMP)
 	$(BIN)/python benchmarks/bench_core.py
 
-# wave-generation checks in a flat flume (minutes each, the regular wave at dx = H/5 about
-# 30 min on 2 threads; numbers in validation/README.md)
+# wave-generation checks in a flat flume (minutes each; the regular wave at dx = H/5 with
+# gauges to 2 wavelengths took 52 min on one thread; numbers in validation/README.md)
 validate: $(STAMP)
 	$(BIN)/python validation/coupling_bichromatic.py --dx 0.025; a=$$?; \
 	$(BIN)/python validation/second_order_harmonics.py --dx 0.025; b=$$?; \
-	$(BIN)/python validation/regular_wave.py --dx 0.012 --threads 2; c=$$?; \
+	$(BIN)/python validation/regular_wave.py --dx 0.012 --gauges-to 4.1 --threads 2; c=$$?; \
 	$(BIN)/python validation/absorption.py --dx 0.03; d=$$?; \
 	exit $$((a || b || c || d))
 

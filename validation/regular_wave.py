@@ -147,8 +147,14 @@ def plot(x, heights, z, k_lin, summary, stem: Path):
     ax1.axhline(1e3 * HEIGHT, color="k", ls="--", label="target H")
     ax1.axhspan(1e3 * HEIGHT * (1 - HEIGHT_TOLERANCE), 1e3 * HEIGHT * (1 + HEIGHT_TOLERANCE),
                 color="0.9", label="±7 %")
+    band = summary.get("band_1_2_wavelengths_m")
+    if band:
+        ax1.axvspan(band[0], band[1], color="tab:orange", alpha=0.12,
+                    label="1-2 wavelengths (criterion)")
+        ax1.hlines(1e3 * summary["band_height_mean_m"], band[0], band[1], colors="tab:orange",
+                   label=f"band mean ({100 * summary['band_height_error']:+.1f} %)")
     ax1.set_ylabel("wave height (mm)")
-    ax1.legend(fontsize=8)
+    ax1.legend(fontsize=7, loc="lower left", ncol=2)
     phase = np.unwrap(np.angle(z))
     ax2.plot(x, phase - phase[0], "o", label="SPH phase")
     ax2.plot(x, -k_lin * (x - x[0]), "k--", label="linear dispersion")
