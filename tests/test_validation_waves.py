@@ -53,3 +53,17 @@ def test_clean_window_and_flume_lengths(tmp_path):
                            warn=False)
     assert flume.paddle.wave.order == 2 and flume.paddle.wave.ramp_time == T
     assert clean_window([T], D, 2.0, flume.walls[0].vertices[1][0], T)[2] >= 8.0
+
+
+def test_wavelength_band_takes_the_gauges_one_to_two_wavelengths_out():
+    # the regular-wave check's band: 1-2 L from the paddle, L = 2.0232 m at T = 1.3 s, h = 0.326 m
+    from sphflume.validation.waves import wavelength_band
+    from sphflume.waves.dispersion import wavenumber
+    L = 2 * np.pi / wavenumber(1.3, 0.326)
+    assert L == pytest.approx(2.0232, abs=1e-4)
+    x = np.round(np.arange(0.5, 4.1 + 1e-9, 0.1), 6)
+    band = wavelength_band(x, L)
+    assert x[band].min() == pytest.approx(2.1) and x[band].max() == pytest.approx(4.0)
+    assert band.sum() == 20
+    # the ends count: a gauge exactly at 1 L and 2 L is inside
+    assert wavelength_band([L, 2 * L, 0.99 * L, 2.01 * L], L).tolist() == [True, True, False, False]

@@ -32,7 +32,8 @@ import yaml
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import clean_window, harmonic_amplitudes, harmonic_flume, run_flume
+from sphflume.validation.waves import (clean_window, harmonic_amplitudes, harmonic_flume,
+                                      run_flume, wavelength_band)
 from sphflume.waves.dispersion import wavenumber
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.06, 1.3
@@ -101,7 +102,7 @@ def main(argv=None) -> int:
     k_lin = float(wavenumber(PERIOD, DEPTH))
     wavelength = 2.0 * math.pi / k_lin
     # the band: 1-2 linear wavelengths from the paddle, where the gauges reach it
-    band = (gauges >= wavelength - 1e-9) & (gauges <= 2.0 * wavelength + 1e-9)
+    band = wavelength_band(gauges, wavelength)
     band_height = float(heights[band].mean()) if band.any() else None
     height_error = float(heights.mean() / HEIGHT - 1.0)
     wavelength_error = float(k_lin / k_fit - 1.0)

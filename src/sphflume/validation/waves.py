@@ -7,6 +7,7 @@
 - :func:`harmonic_amplitudes`: complex amplitudes of given frequencies in gauge records.
 - :func:`bound_and_free`: split the second harmonic along the flume into the part bound to
   the primary wave (wavenumber 2k) and the free part (wavenumber k_2 of 2 omega).
+- :func:`wavelength_band`: the gauges 1-2 wavelengths from the paddle (issue #4's band).
 - :func:`clean_window`: a window in which the slowest wave of interest has reached the
   farthest gauge and no wave reflected by the end wall has come back to the gauges.
 
@@ -27,7 +28,7 @@ from sphflume.waves.linear import group_velocity
 from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS
 
 __all__ = ["run_flume", "harmonic_amplitudes", "bound_and_free", "modulation", "clean_window",
-           "coupling_flume", "harmonic_flume", "second_harmonic_wavenumbers"]
+           "wavelength_band", "coupling_flume", "harmonic_flume", "second_harmonic_wavenumbers"]
 
 
 def harmonic_amplitudes(t, eta, frequencies) -> np.ndarray:
@@ -60,6 +61,14 @@ def modulation(amplitude) -> float:
     """Spatial modulation (max - min) / mean of amplitudes along the flume (dimensionless)."""
     amplitude = np.asarray(amplitude, dtype=float)
     return float((amplitude.max() - amplitude.min()) / amplitude.mean())
+
+
+def wavelength_band(x, wavelength: float, first: float = 1.0, last: float = 2.0) -> np.ndarray:
+    """Mask of the gauge positions x (m) between ``first`` and ``last`` wavelengths from the
+    paddle, ends included (issue #4 judges the generated height 1-2 wavelengths out)."""
+    x = np.asarray(x, dtype=float)
+    tol = 1e-9 * max(wavelength, 1.0)
+    return (x >= first * wavelength - tol) & (x <= last * wavelength + tol)
 
 
 def clean_window(periods, depth: float, x_far: float, flume_length: float, ramp_time: float,
