@@ -151,13 +151,21 @@ munged --socket="$dir/munge/munge.socket" --key-file="$dir/munge/munge.key" \
 slurmctld -f "$SLURM_CONF" || die "slurmctld did not start"
 slurmd -f "$SLURM_CONF" -N "$host" || die "slurmd did not start"
 
-# wait (up to 30 s) for the node to be idle; each query at most 3 s, daemons must stay up
+# wait (up to 30 s) for the node to be idle; each query at most 3 s, daemons must stay up.
+# A daemon writes its PID file after it forks: on a loaded machine that can take seconds
+# (seen at load 4 on 2 cores: slurmd's file not there at the first look), so a missing file
+# is only an error after 10 s; a PID file whose process is gone is one at once.
 state=""
 deadline=$((SECONDS + 30))
+pid_deadline=$((SECONDS + 10))
 while [ "$SECONDS" -lt "$deadline" ]; do
     for name in munged slurmctld slurmd; do
         pid=$(cat "$dir/pid/$name.pid" 2>/dev/null || true)
-        [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null || die "$name exited (or wrote no PID file)"
+        if [ -z "$pid" ]; then
+            [ "$SECONDS" -lt "$pid_deadline" ] || die "$name wrote no PID file in 10 s"
+        else
+            kill -0 "$pid" 2>/dev/null || die "$name exited (PID $pid)"
+        fi
     done
     state=$(timeout 3 sinfo -h -N -n "$host" -o '%T' 2>/dev/null || true)
     [ "$state" = idle ] && break
