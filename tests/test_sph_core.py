@@ -132,6 +132,12 @@ def test_still_tank_is_at_rest(settled_tank):
     assert metrics.escaped == 0 and metrics.crossed_walls == 0
 
 
+# Tried (not kept): a free-surface ghost pressure, P = -P(mirror) above the surface, i.e. the
+# corrected difference-form gradient plus a push -(2 e / rho) r with e = P_a + psi dP/dn the
+# pressure extrapolated to the surface (psi from Lambda(psi) = |gamma - Lambda|). Here it gave
+# 2.3 % (rows within +-35 Pa of rho0 g (0.40 - z), bed row -1 %), but speeds up to 0.1 m/s and,
+# in the flat flume at dx = 0.03 m, a blow-up at 5.9 s or (psi >= dx/2) waves -26 % 1-2
+# wavelengths out (the blend: -16 %).
 @pytest.mark.xfail(strict=False, reason=(
     "measured 6.5 % (target 3 %) at dx = 0.02 m against the fitted zero-pressure level, with "
     "the kernel gradient correction blended out at the free surface (the default). Against "
