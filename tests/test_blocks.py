@@ -10,7 +10,7 @@ from sphflume.flume.build import build_solver
 from sphflume.flume.run import FlumeRun
 from sphflume.io import SeriesRecorder
 from sphflume.probes import Probes
-from sphflume.probes.measure import face_pressure
+from sphflume.probes.measure import carried_pressure
 from sphflume.scene import SceneError, scene_from_dict, scene_to_dict, write_scene
 from sphflume.scene.breakwater import armour_blocks, composite_breakwater
 from sphflume.scene.model import BLOCK_FACES
@@ -262,8 +262,8 @@ def test_block_force_of_the_initial_hydrostatic_field():
     # plain interpolation at the probes, for comparison: the top face reads low, the
     # bottom face high, by rho0 g times the one-sided kernel's centroid offset
     plain, _ = interpolate(solver, probes.block_probe_x, probes.block_probe_z)
-    carried = face_pressure(solver, probes.block_probe_x, probes.block_probe_z,
-                            probes.block_face_z)
+    carried, _ = carried_pressure(solver, probes.block_probe_x, probes.block_probe_z,
+                                  probes.block_face_z)
     s = probes.block_slices[0]
     face = scene.blocks[0].probe_layout()[4]
     hydro = RHO * G * (LEVEL - probes.block_face_z[s])

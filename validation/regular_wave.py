@@ -104,10 +104,11 @@ def main(argv=None) -> int:
     # the issue's band: 1-2 linear wavelengths from the paddle, where the gauges reach it
     band = wavelength_band(gauges, wavelength)
     band_height = float(heights[band].mean()) if band.any() else None
+    band_error = None if band_height is None else band_height / HEIGHT - 1.0
     height_error = float(heights.mean() / HEIGHT - 1.0)
     wavelength_error = float(k_lin / k_fit - 1.0)
     # the criterion's height: the band's mean where it has gauges, else all gauges' mean
-    judged_error = height_error if band_height is None else band_height / HEIGHT - 1.0
+    judged_error = height_error if band_error is None else band_error
     passed = abs(judged_error) <= HEIGHT_TOLERANCE and abs(wavelength_error) <= WAVELENGTH_TOLERANCE
     summary = {
         "dx_m": args.dx, "particles": int(job.solver.n), "physics": physics,
@@ -118,8 +119,8 @@ def main(argv=None) -> int:
         "band_1_2_wavelengths_m": [float(gauges[band].min()), float(gauges[band].max())]
         if band.any() else None,
         "band_height_mean_m": band_height,
-        "band_height_error": None if band_height is None else band_height / HEIGHT - 1.0,
-        "wavelength_fit_m": 2 * math.pi / k_fit, "wavelength_linear_m": 2 * math.pi / k_lin,
+        "band_height_error": band_error,
+        "wavelength_fit_m": 2 * math.pi / k_fit, "wavelength_linear_m": wavelength,
         "wavelength_error": wavelength_error, "passed": bool(passed),
         "wall_seconds": wall, "steps": int(result.steps)}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
@@ -130,12 +131,12 @@ def main(argv=None) -> int:
     print(f"height {heights.mean() * 1e3:.2f} mm (target {HEIGHT * 1e3:.0f} mm, "
           f"{100 * height_error:+.1f} %; {heights.min() * 1e3:.2f}-{heights.max() * 1e3:.2f} mm "
           f"over the gauges, slope {1e3 * summary['height_slope_per_m']:+.2f} mm/m); "
-          f"wavelength {2 * math.pi / k_fit:.3f} m (linear {2 * math.pi / k_lin:.3f} m, "
+          f"wavelength {2 * math.pi / k_fit:.3f} m (linear {wavelength:.3f} m, "
           f"{100 * wavelength_error:+.1f} %): {'PASS' if passed else 'FAIL'}; wall {wall:.0f} s")
     if band_height is not None:
         print(f"1-2 wavelengths from the paddle ({band.sum()} gauges, "
               f"{gauges[band].min():.1f}-{gauges[band].max():.1f} m): height "
-              f"{band_height * 1e3:.2f} mm ({100 * (band_height / HEIGHT - 1):+.1f} %)")
+              f"{band_height * 1e3:.2f} mm ({100 * band_error:+.1f} %)")
     plot(gauges, heights, z, k_lin, summary, out / "regular_wave")
     return 0 if passed else 1
 

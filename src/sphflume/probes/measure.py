@@ -136,7 +136,8 @@ class Probes:
 
     def block_forces(self, solver: Solver) -> tuple[np.ndarray, np.ndarray]:
         """Force of the water on each block (N per metre of width): (Fx, Fz), each (n_block,)."""
-        p = face_pressure(solver, self.block_probe_x, self.block_probe_z, self.block_face_z)
+        p, _ = carried_pressure(solver, self.block_probe_x, self.block_probe_z,
+                                self.block_face_z)
         force = np.array([m @ p[s] for m, s in zip(self.block_matrices, self.block_slices)])
         return force[:, 0].copy(), force[:, 1].copy()
 
@@ -180,11 +181,6 @@ def carried_pressure(solver: Solver, px, pz, z_face) -> tuple[np.ndarray, np.nda
     p = np.where(fraction < FREE_SURFACE_FRACTION, np.maximum(p, 0.0), p)
     dry = fraction < DRY_FRACTION
     return np.where(dry, 0.0, p), dry
-
-
-def face_pressure(solver: Solver, px, pz, z_face) -> np.ndarray:
-    """The pressure of :func:`carried_pressure` alone (0 where the probe is dry)."""
-    return carried_pressure(solver, px, pz, z_face)[0]
 
 
 def surface_from_fraction(fraction: np.ndarray, z: np.ndarray) -> np.ndarray:

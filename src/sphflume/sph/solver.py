@@ -18,8 +18,7 @@ import numpy as np
 from sphflume.sph import eos, equations, integrator, neighbours
 from sphflume.sph.boundary import WallParticles
 from sphflume.sph.kernel import (DEFAULT_H_FACTOR, SUPPORT, wall_end_integral_table,
-                                 wall_line_integral,
-                                 wall_line_integral_table)
+                                 wall_line_integral, wall_line_integral_table)
 
 
 class SimulationError(RuntimeError):
