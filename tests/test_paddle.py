@@ -4,7 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from sphflume.waves.linear import piston_transfer
+from sphflume.waves.dispersion import wavenumber
+from sphflume.waves.linear import piston_near_field, piston_transfer
 from sphflume.waves.paddle import PistonPaddle
 
 H, T, D = 0.12, 1.3, 0.326
@@ -170,3 +171,41 @@ def test_update_guards():
         PistonPaddle(height=H, period=T, depth=D, absorption_gain="magic")
     with pytest.raises(ValueError, match="depth"):
         PistonPaddle(height=H, period=T, depth=-1.0)
+
+
+@pytest.mark.parametrize("series", [False, True])
+def test_absorption_reference_is_linear_theory_at_its_gauge(series):
+    # The absorption compares the elevation measured x_g in front of the face with linear
+    # theory there: the progressive wave, late by k x_g, plus the evanescent near field in
+    # phase with the displacement. Fed exactly that, the paddle follows its target.
+    x_g = 0.05
+    if series:
+        f, a, ph = (1 / 1.3, 1 / 0.8667), (0.04, 0.025), (0.7, -2.1)
+        kw = dict(component_frequency=f, component_amplitude=a, component_phase=ph,
+                  x_coupling=1.0)
+        parts = [(1 / fi, ai, phi + wavenumber(1 / fi, D) * 1.0) for fi, ai, phi in zip(f, a, ph)]
+    else:
+        kw = dict(height=H, period=T)
+        parts = [(T, 0.5 * H, 0.0)]
+
+    def linear_theory(t):
+        out = 0.0
+        for period, amp, psi in parts:
+            x_amp = amp / piston_transfer(period, D)
+            out += amp * math.cos(2 * math.pi * t / period + psi - wavenumber(period, D) * x_g)
+            out += x_amp * piston_near_field(period, D, x_g) * math.sin(
+                2 * math.pi * t / period + psi)
+        return out
+
+    p = PistonPaddle(depth=D, gauge_distance=x_g, ramp_time=0.0, **kw)
+    ts, xs, _ = run(p, linear_theory, 3.0)
+    assert np.max(np.abs(xs - [p.target_displacement(t) for t in ts])) < 1e-12
+    # the former reference (the progressive wave at the face) reads the same water as a
+    # reflected wave and moves the paddle off its target
+    q = PistonPaddle(depth=D, ramp_time=0.0, **kw)
+    ts, xs, _ = run(q, linear_theory, 3.0)
+    assert np.max(np.abs(xs - [q.target_displacement(t) for t in ts])) > 2e-3
+    state = p.to_dict()
+    assert state["gauge_distance"] == x_g and PistonPaddle.from_dict(state) == p
+    with pytest.raises(ValueError, match="gauge_distance"):
+        PistonPaddle(depth=D, gauge_distance=-1.0, **kw)

@@ -3,6 +3,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.integrate import trapezoid
 
 from sphflume.waves import linear
 from sphflume.waves.dispersion import wavelength, wavenumber
@@ -72,3 +73,45 @@ def test_breaking_limits():
     k = 2 * math.pi / L
     assert h_max == pytest.approx(0.142 * math.tanh(k * 0.326) * L, rel=1e-12)
     assert h_max == pytest.approx(0.2203, abs=1e-4)
+
+
+@pytest.mark.parametrize("period", [1.3, 0.8667])
+def test_evanescent_wavenumbers_solve_the_dispersion_relation(period):
+    h, g = 0.326, 9.81
+    k = linear.evanescent_wavenumbers(period, h, n_modes=8)
+    omega = 2 * math.pi / period
+    assert np.allclose(-g * k * np.tan(k * h), omega**2, rtol=1e-10)
+    n = np.arange(1, 9)
+    assert np.all((k * h > (n - 0.5) * np.pi) & (k * h < n * np.pi))
+
+
+@pytest.mark.parametrize("period", [1.3, 0.8667])
+def test_piston_mode_elevation_stores_the_volume_its_face_flux_delivers(period):
+    # Independent of the closed form: project the uniform piston velocity U cos(omega t) onto
+    # the vertical eigenfunction cos(k_n (h + z)) by quadrature; mode n's horizontal flux
+    # through the face, int u_n dz, must fill the mode's hump, d/dt int_0^inf eta_n dx =
+    # omega X m_n / k_n (with U = omega X): that gives m_n.
+    h = 0.326
+    z = np.linspace(-h, 0.0, 20001)
+    for kn in linear.evanescent_wavenumbers(period, h, n_modes=4):
+        f = np.cos(kn * (h + z))
+        b = trapezoid(f, z) / trapezoid(f * f, z)          # u_n(0, z) = U b f(z)
+        flux = b * trapezoid(f, z)                         # per unit U
+        m_n = flux * kn                                   # omega X m_n / k_n = U flux
+        assert linear.piston_mode_transfer_kh(kn * h) == pytest.approx(m_n, rel=1e-6)
+
+
+def test_piston_near_field_is_in_quadrature_and_decays():
+    # the near field is positive (water heaped in phase with the displacement), larger for the
+    # shorter wave (larger kh), and a depth from the face down to the first mode's
+    # exp(-k_1 h) (k_1 h = 2.54 here) of it
+    e_long = linear.piston_near_field(1.3, 0.326, 0.0)
+    e_short = linear.piston_near_field(0.8667, 0.326, 0.0)
+    assert 0 < e_long < e_short
+    k1 = linear.evanescent_wavenumbers(0.8667, 0.326, n_modes=1)[0]
+    m1 = linear.piston_mode_transfer_kh(k1 * 0.326)
+    assert linear.piston_near_field(0.8667, 0.326, 0.326) == pytest.approx(
+        m1 * math.exp(-k1 * 0.326), rel=0.01)
+    assert linear.piston_near_field(0.8667, 0.326, 0.326) < 0.1 * e_short
+    assert linear.piston_near_field(0.8667, 0.326, 0.05) == pytest.approx(
+        0.1394 * linear.piston_transfer(0.8667, 0.326), rel=2e-3)

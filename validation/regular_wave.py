@@ -12,11 +12,15 @@ least-squares fit Z(x) = A exp(-i k x) (the phase slope) against linear dispersi
 Acceptance (issue #4): height within 7 %, wavelength within 3 %.
 
 Usage: python validation/regular_wave.py [--dx 0.02] [--alpha A] [--delta D] [--surface-correction]
-                                          [--physics KEY=VALUE ...] [--gauges-to X] [--threads N]
-                                          [--out validation/out/regular_wave]
-``--alpha`` / ``--delta`` override the artificial viscosity and the density diffusion, and
-``--physics KEY=VALUE`` any other physics field (e.g. ``sps=false``); the scene's physics
-defaults otherwise. Writes scene.yaml, forces.nc, gauges.csv, summary.json and
+                                          [--physics KEY=VALUE ...] [--numerics KEY=VALUE ...]
+                                          [--period T] [--height H] [--gauges-to X]
+                                          [--threads N] [--out validation/out/regular_wave]
+``--alpha`` / ``--delta`` override the artificial viscosity and the density diffusion,
+``--physics KEY=VALUE`` any other physics field (e.g. ``sps=false``) and ``--numerics
+KEY=VALUE`` a numerics field (e.g. ``cfl=0.4``, ``sound_speed_coef=10``: the time-step study
+of issue #7); the scene's defaults otherwise. Also reported: the phase of each gauge against
+linear theory from the paddle's measured velocity (a progressive wave's elevation is in
+phase with the piston velocity at x = 0 and lags it by k x), as its mean over the gauges. Writes scene.yaml, forces.nc, gauges.csv, summary.json and
 regular_wave.png into --out, and prints the numbers.
 """
 from __future__ import annotations
@@ -48,6 +52,17 @@ def fitted_wavenumber(x, z) -> float:
     return float(-slope)
 
 
+def _key_values(ap, option, items) -> dict:
+    """KEY=VALUE strings (values parsed as YAML) as a dict; a parser error names the option."""
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            ap.error(f"{option} expects KEY=VALUE, got {item!r}")
+        out[key.strip()] = yaml.safe_load(value)
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dx", type=float, default=0.02)
@@ -58,6 +73,10 @@ def main(argv=None) -> int:
     ap.add_argument("--physics", action="append", default=[], metavar="KEY=VALUE",
                     help="any other physics field of the scene (YAML value), e.g. sps=false; "
                          "repeatable")
+    ap.add_argument("--numerics", action="append", default=[], metavar="KEY=VALUE",
+                    help="a numerics field of the scene (YAML value), e.g. cfl=0.4; repeatable")
+    ap.add_argument("--period", type=float, default=PERIOD, help="wave period T (s)")
+    ap.add_argument("--height", type=float, default=HEIGHT, help="target wave height H (m)")
     ap.add_argument("--gauges-to", type=float, default=2.5, metavar="X",
                     help="farthest gauge (m from the paddle; default 2.5). The issue's band is "
                          "1-2 wavelengths (2.02-4.05 m): --gauges-to 4.1 lengthens the flume "
@@ -66,10 +85,11 @@ def main(argv=None) -> int:
     ap.add_argument("--out", type=Path, default=Path("validation/out/regular_wave"))
     args = ap.parse_args(argv)
     out = args.out
+    period, height = args.period, args.height
     out.mkdir(parents=True, exist_ok=True)
-    ramp = 2.0 * PERIOD
+    ramp = 2.0 * period
     gauges = np.round(np.arange(0.5, args.gauges_to + 1e-9, GAUGE_SPACING), 6)
-    t0, t1, _ = clean_window([PERIOD], DEPTH, gauges.max(), 1.0, ramp, duration=2 * PERIOD)
+    t0, t1, _ = clean_window([period], DEPTH, gauges.max(), 1.0, ramp, duration=2 * period)
     physics = {}
     if args.alpha is not None:
         physics["artificial_alpha"] = args.alpha
@@ -77,41 +97,45 @@ def main(argv=None) -> int:
         physics["density_diffusion"] = args.delta
     if args.surface_correction:
         physics["kernel_correction_at_surface"] = True
-    for item in args.physics:
-        key, sep, value = item.partition("=")
-        if not sep or not key:
-            ap.error(f"--physics expects KEY=VALUE, got {item!r}")
-        physics[key.strip()] = yaml.safe_load(value)
+    physics.update(_key_values(ap, "--physics", args.physics))
+    numerics = _key_values(ap, "--numerics", args.numerics)
     # the front of the ramped wave train travels from t = 0, not from half the ramp: the
     # margin keeps the end-wall reflection out of the window (a first try without it had the
     # reflection at the far gauges in the second half of the window: heights modulated +-25 %
     # with half a wavelength along the flume, a partly standing wave)
-    scene = harmonic_flume(HEIGHT, PERIOD, DEPTH, args.dx, 1, gauges.tolist(), t1,
-                           ramp_time=ramp, margin_time=0.5 * ramp + PERIOD,
-                           physics=physics or None, warn=False)
+    scene = harmonic_flume(height, period, DEPTH, args.dx, 1, gauges.tolist(), t1,
+                           ramp_time=ramp, margin_time=0.5 * ramp + period,
+                           physics=physics or None, numerics=numerics or None, warn=False)
     path = write_scene(scene, out / "scene.yaml")
-    print(f"dx = {args.dx:g} m, window {t0:.2f}-{t1:.2f} s, physics "
-          f"{physics or 'scene defaults'}", flush=True)
+    print(f"H = {height:g} m, T = {period:g} s, dx = {args.dx:g} m, window {t0:.2f}-{t1:.2f} s, "
+          f"physics {physics or 'scene defaults'}, numerics {numerics or 'scene defaults'}",
+          flush=True)
     job, result, wall = run_flume(path, out / "forces.nc", args.threads)
     ds = xr.open_dataset(result.forces_path, decode_timedelta=False)
     t = ds.time.values
     inside = (t >= t0) & (t < t1)
-    z = harmonic_amplitudes(t[inside], ds.gauge_elevation.values[:, inside], [1 / PERIOD])[:, 0]
+    z = harmonic_amplitudes(t[inside], ds.gauge_elevation.values[:, inside], [1 / period])[:, 0]
     heights = 2.0 * np.abs(z)
+    # phase against linear theory from the paddle: eta(x) = |Z| cos(omega t + arg U - k x)
+    # with U the complex amplitude of the piston velocity (i omega times its displacement's)
+    z_paddle = harmonic_amplitudes(t[inside], ds.paddle_position.values[None, inside],
+                                   [1 / period])[0, 0]
+    k_lin = float(wavenumber(period, DEPTH))
+    phase_error = np.angle(z * np.exp(1j * k_lin * gauges) / (1j * z_paddle))
     k_fit = fitted_wavenumber(gauges, z)
-    k_lin = float(wavenumber(PERIOD, DEPTH))
     wavelength = 2.0 * math.pi / k_lin
     # the issue's band: 1-2 linear wavelengths from the paddle, where the gauges reach it
     band = wavelength_band(gauges, wavelength)
     band_height = float(heights[band].mean()) if band.any() else None
-    band_error = None if band_height is None else band_height / HEIGHT - 1.0
-    height_error = float(heights.mean() / HEIGHT - 1.0)
+    band_error = None if band_height is None else band_height / height - 1.0
+    height_error = float(heights.mean() / height - 1.0)
     wavelength_error = float(k_lin / k_fit - 1.0)
     # the criterion's height: the band's mean where it has gauges, else all gauges' mean
     judged_error = height_error if band_error is None else band_error
     passed = abs(judged_error) <= HEIGHT_TOLERANCE and abs(wavelength_error) <= WAVELENGTH_TOLERANCE
     summary = {
-        "dx_m": args.dx, "particles": int(job.solver.n), "physics": physics,
+        "dx_m": args.dx, "period_s": period, "height_target_m": height,
+        "particles": int(job.solver.n), "physics": physics, "numerics": numerics,
         "window_s": [t0, t1], "gauges_m": gauges.tolist(),
         "height_mean_m": float(heights.mean()), "height_min_m": float(heights.min()),
         "height_max_m": float(heights.max()), "height_error": height_error,
@@ -121,14 +145,18 @@ def main(argv=None) -> int:
         "band_height_mean_m": band_height,
         "band_height_error": band_error,
         "wavelength_fit_m": 2 * math.pi / k_fit, "wavelength_linear_m": wavelength,
-        "wavelength_error": wavelength_error, "passed": bool(passed),
+        "wavelength_error": wavelength_error,
+        "phase_error_mean_deg": float(np.degrees(np.angle(np.mean(np.exp(1j * phase_error))))),
+        "phase_error_range_deg": [float(np.degrees(phase_error.min())),
+                                  float(np.degrees(phase_error.max()))],
+        "passed": bool(passed),
         "wall_seconds": wall, "steps": int(result.steps)}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    lines = ["x_m,height_m,phase_rad"]
-    lines += [f"{x:.3f},{hgt:.6g},{ph:.6g}" for x, hgt, ph in
-              zip(gauges, heights, np.unwrap(np.angle(z)))]
+    lines = ["x_m,height_m,phase_rad,phase_error_vs_linear_deg"]
+    lines += [f"{x:.3f},{hgt:.6g},{ph:.6g},{np.degrees(e):.2f}" for x, hgt, ph, e in
+              zip(gauges, heights, np.unwrap(np.angle(z)), phase_error)]
     (out / "gauges.csv").write_text("\n".join(lines) + "\n")
-    print(f"height {heights.mean() * 1e3:.2f} mm (target {HEIGHT * 1e3:.0f} mm, "
+    print(f"height {heights.mean() * 1e3:.2f} mm (target {height * 1e3:.0f} mm, "
           f"{100 * height_error:+.1f} %; {heights.min() * 1e3:.2f}-{heights.max() * 1e3:.2f} mm "
           f"over the gauges, slope {1e3 * summary['height_slope_per_m']:+.2f} mm/m); "
           f"wavelength {2 * math.pi / k_fit:.3f} m (linear {wavelength:.3f} m, "
@@ -137,6 +165,9 @@ def main(argv=None) -> int:
         print(f"1-2 wavelengths from the paddle ({band.sum()} gauges, "
               f"{gauges[band].min():.1f}-{gauges[band].max():.1f} m): height "
               f"{band_height * 1e3:.2f} mm ({100 * band_error:+.1f} %)")
+    print(f"phase against linear theory from the paddle velocity: mean "
+          f"{summary['phase_error_mean_deg']:+.1f} deg, {np.degrees(phase_error[0]):+.1f} deg at "
+          f"{gauges[0]:.1f} m to {np.degrees(phase_error[-1]):+.1f} deg at {gauges[-1]:.1f} m")
     plot(gauges, heights, z, k_lin, summary, out / "regular_wave")
     return 0 if passed else 1
 
@@ -146,8 +177,8 @@ def plot(x, heights, z, k_lin, summary, stem: Path):
     style.apply()
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.5, 5.0), sharex=True)
     ax1.plot(x, 1e3 * heights, "o-", label="SPH, 2|Z|")
-    ax1.axhline(1e3 * HEIGHT, color="k", ls="--", label="target H")
-    ax1.axhspan(1e3 * HEIGHT * (1 - HEIGHT_TOLERANCE), 1e3 * HEIGHT * (1 + HEIGHT_TOLERANCE),
+    ax1.axhline(1e3 * summary['height_target_m'], color="k", ls="--", label="target H")
+    ax1.axhspan(1e3 * summary['height_target_m'] * (1 - HEIGHT_TOLERANCE), 1e3 * summary['height_target_m'] * (1 + HEIGHT_TOLERANCE),
                 color="0.9", label="±7 %")
     band = summary.get("band_1_2_wavelengths_m")
     if band:
@@ -163,7 +194,7 @@ def plot(x, heights, z, k_lin, summary, stem: Path):
     ax2.set_xlabel("distance from the paddle x (m)")
     ax2.set_ylabel("phase - phase at first gauge (rad)")
     ax2.legend(fontsize=8)
-    fig.suptitle(f"Regular wave H = {HEIGHT} m, T = {PERIOD} s, h = {DEPTH} m, "
+    fig.suptitle(f"Regular wave H = {summary['height_target_m']:g} m, T = {summary['period_s']:g} s, h = {DEPTH} m, "
                  f"dx = {summary['dx_m']:g} m", fontsize=10)
     fig.tight_layout()
     for ext in ("png", "pdf"):

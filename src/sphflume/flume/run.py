@@ -27,6 +27,7 @@ from sphflume.provenance import git_revision, physics_hash
 from sphflume.scene import load_scene
 from sphflume.scene.loader import dump_scene
 from sphflume.sph.solver import SimulationError
+from sphflume.waves.paddle import ABSORPTION_GAUGE_DX
 
 #: solver arrays saved in a checkpoint (current, cell-sorted order)
 _STATE_ARRAYS = ("x", "z", "u", "w", "rho", "mass", "tau_xx", "tau_xz", "tau_zz",
@@ -156,11 +157,16 @@ class FlumeRun:
         p = self.paddle
         return p.displacement_at(t), 0.0, p.velocity(t, self.eta_paddle), 0.0
 
+    def _paddle_gauge_x(self) -> float:
+        """x (m) of the absorption's elevation gauge: ABSORPTION_GAUGE_DX dx in front of the
+        paddle face (the scene's dx: after a split too)."""
+        return self.paddle.position + ABSORPTION_GAUGE_DX * self.scene.numerics.dx
+
     def _measure_paddle_elevation(self):
         """Elevation just in front of the paddle face (2 dx into the fluid), relative to the
         reading there at t = 0 (so that the representation offset of the SPH surface, a
         fraction of dx, does not drive the absorption)."""
-        x = self.paddle.position + 2.0 * self.scene.numerics.dx
+        x = self._paddle_gauge_x()
         self.eta_paddle = (float(self.probes.gauge_elevation(self.solver, x=[x])[0])
                            - self.paddle_datum)
 
@@ -254,7 +260,7 @@ class FlumeRun:
                 self.log(f"settling the initial lattice for {t:g} s (damped, walls at rest)")
             self.solver.settle(t)
         if self.paddle is not None:
-            x = self.paddle.position + 2.0 * self.scene.numerics.dx
+            x = self._paddle_gauge_x()
             self.paddle_datum = float(self.probes.gauge_elevation(self.solver, x=[x])[0])
 
     def run(self, stop_at: float | None = None) -> RunResult | None:
@@ -311,7 +317,7 @@ class FlumeRun:
         old = self.solver
         x_gauge = None
         if self.paddle is not None:  # the absorption gauge, before and after, at the same x
-            x_gauge = self.paddle.position + 2.0 * self.scene.numerics.dx
+            x_gauge = self._paddle_gauge_x()
             before = float(self.probes.gauge_elevation(old, x=[x_gauge])[0])
         motions = {PADDLE_GROUP: self._paddle_motion} if self.paddle is not None else {}
         disp = self.paddle.displacement if self.paddle is not None else 0.0

@@ -28,6 +28,9 @@ __all__ = [
     "elevation",
     "horizontal_velocity",
     "vertical_velocity",
+    "evanescent_wavenumbers",
+    "piston_mode_transfer_kh",
+    "piston_near_field",
     "miche_limit_height",
     "mccowan_limit_height",
     "MICHE_COEFFICIENT",
@@ -115,6 +118,51 @@ def vertical_velocity(x, z, t, height, period, depth, phase: float = 0.0, g: flo
     z = np.asarray(z, dtype=float)
     profile = np.sinh(k * (depth + z)) / np.sinh(k * depth)
     return -0.5 * height * omega * profile * np.sin(omega * t - k * np.asarray(x, float) + phase)
+
+
+def evanescent_wavenumbers(period, depth, n_modes: int = 20, g: float = 9.81):
+    """Wavenumbers k_n (1/m, n = 1..n_modes) of the evanescent modes of a linear wave field of
+    period ``period`` (s) in depth ``depth`` (m): the roots of omega^2 = -g k_n tan(k_n h), one
+    in each interval (n - 1/2) pi < k_n h < n pi (Dean & Dalrymple 1991, section 6.3). Modes
+    exp(-k_n x) cos(k_n (h + z)) decay away from a wavemaker."""
+    from scipy.optimize import brentq  # bracketed root: each interval holds exactly one
+
+    h = float(depth)
+    nu = float(angular_frequency(period)) ** 2 * h / g
+    roots = []
+    for n in range(1, int(n_modes) + 1):
+        lo, hi = (n - 0.5) * np.pi, n * np.pi
+        # y tan y + nu changes sign on (lo, hi): -inf just above lo, +nu at hi
+        f = lambda y: y * np.tan(y) + nu  # noqa: E731
+        eps = 1e-12 * hi
+        roots.append(brentq(f, lo + eps, hi - eps, xtol=1e-14) / h)
+    return np.array(roots)
+
+
+def piston_mode_transfer_kh(knh):
+    """Elevation-to-stroke ratio of an evanescent mode of a piston wavemaker at its face,
+    m_n = 2 (1 - cos 2 k_n h) / (2 k_n h + sin 2 k_n h) (dimensionless, > 0).
+
+    The piston x_p = (S/2) sin(omega t) adds to the progressive wave, near its face, the
+    standing modes eta_n = (S/2) m_n exp(-k_n x) sin(omega t), in phase with the displacement
+    (in quadrature with the progressive wave). From the expansion of the face velocity in the
+    vertical eigenfunctions cos(k_n (h + z)) (Dean & Dalrymple 1991, section 6.3); with
+    k_n = -i k it is the progressive mode's H/S (:func:`piston_transfer_kh`)."""
+    knh = np.asarray(knh, dtype=float)
+    two = 2.0 * knh
+    ratio = 2.0 * (1.0 - np.cos(two)) / (two + np.sin(two))
+    return float(ratio) if ratio.ndim == 0 else ratio
+
+
+def piston_near_field(period, depth, distance: float, n_modes: int = 20, g: float = 9.81):
+    """Evanescent elevation per unit displacement amplitude at ``distance`` (m) in front of a
+    piston, E = sum_n m_n exp(-k_n x) (:func:`piston_mode_transfer_kh`,
+    :func:`evanescent_wavenumbers`): the paddle x_p = X sin(omega t) gives there
+    eta = X [m_0 cos(omega t - k x) + E sin(omega t)], m_0 = H/S. The modes fall off fast
+    (m_n ~ n^-2.5): at h = 0.326 m, T = 0.87-1.3 s, 20 modes leave an error of 1.4e-4 of m_0 at
+    the face and below 1e-6 of it 2.5 cm from the face."""
+    k = evanescent_wavenumbers(period, depth, n_modes, g)
+    return float(np.sum(piston_mode_transfer_kh(k * depth) * np.exp(-k * float(distance))))
 
 
 def miche_limit_height(period, depth, g: float = 9.81):

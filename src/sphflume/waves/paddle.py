@@ -19,6 +19,16 @@ Model (all displacements relative to the rest position ``x0``):
   the target elevation gains the Stokes bound harmonic r(t)^2 a_2 cos(2 omega t)
   (:func:`sphflume.waves.second_order.stokes_second_harmonic_amplitude`), which the absorption
   must not treat as a reflected wave.
+* The absorption's reference (``gauge_distance`` x_g, m: where the elevation is measured, in
+  front of the face; the flume measures ABSORPTION_GAUGE_DX dx from it): linear theory there,
+  each component X sin(omega t + psi) giving X [m_0 cos(omega t + psi - k x_g)
+  + E(x_g) sin(omega t + psi)] with the evanescent near field E
+  (:func:`sphflume.waves.linear.piston_near_field`), the bound harmonic shifted by -2 k x_g.
+  Without it (``gauge_distance=None``) the reference is eta_t, the progressive wave at the face:
+  at x_g = 2 dx = 5 cm (dx = 25 mm, h = 0.326 m) that reads the 0.87 s component of a
+  coupled record 16 degrees late for the propagation and misses a near field of 0.14 of it in
+  quadrature, errors the absorption then "corrects" by shifting the paddle's phase (+21 degrees
+  at dx = 40 mm, validation/coupling_bichromatic.py).
 * Target from an elevation series (coupling, :mod:`sphflume.waves.coupling`): components
   a_n cos(2 pi f_n t + theta_n) at the coupling section x_c give
   x_t(t) = r(t) sum_n X_n sin(omega_n t + psi_n), X_n = a_n/m1(k_n h),
@@ -62,12 +72,12 @@ import numpy as np
 
 from sphflume.waves.coupling import paddle_phase, piston_displacement_amplitude
 from sphflume.waves.dispersion import wavenumber
-from sphflume.waves.linear import piston_transfer_kh
+from sphflume.waves.linear import piston_near_field, piston_transfer_kh
 from sphflume.waves.second_order import (madsen_second_order_amplitude,
                                          stokes_second_harmonic_amplitude)
 
 __all__ = ["PistonPaddle", "ABSORPTION_GAINS", "DEFAULT_RAMP_PERIODS", "DEFAULT_DRIFT_PERIODS",
-           "GENERATION_ORDERS"]
+           "GENERATION_ORDERS", "ABSORPTION_GAUGE_DX"]
 
 #: accepted values of ``absorption_gain``
 ABSORPTION_GAINS = ("shallow_water", "transfer_function")
@@ -77,6 +87,8 @@ GENERATION_ORDERS = (1, 2)
 DEFAULT_RAMP_PERIODS = 2.0
 #: default drift-correction time constant, in wave periods
 DEFAULT_DRIFT_PERIODS = 2.0
+#: the flume measures the absorption's elevation this many dx in front of the paddle face
+ABSORPTION_GAUGE_DX = 2.0
 
 
 def _ramp(t: float, ramp_time: float) -> tuple[float, float]:
@@ -102,6 +114,8 @@ class PistonPaddle:
     at the coupling section, ``component_frequency`` (Hz), ``component_amplitude`` (m) and
     ``component_phase`` (rad; eta = a cos(2 pi f t + phase)), and ``x_coupling`` (m, default
     x0). Common: ``depth`` h at the paddle (m), ``x0`` rest position of the paddle face (m),
+    ``gauge_distance`` (m, or None) where the absorption's elevation is measured in front of
+    the face,
     ``ramp_time`` (s, default 2 reference periods), ``absorption`` (bool), ``drift_time`` tau
     (s, default 2 reference periods; ``drift_correction=False`` turns the correction off),
     ``absorption_gain`` ("shallow_water" or "transfer_function"), ``gravity`` g (m/s^2).
@@ -123,6 +137,7 @@ class PistonPaddle:
     component_amplitude: tuple[float, ...] | None = None
     component_phase: tuple[float, ...] | None = None
     x_coupling: float | None = None
+    gauge_distance: float | None = None
     # state
     time: float = 0.0
     offset: float = 0.0
@@ -142,6 +157,11 @@ class PistonPaddle:
     _elevation_amplitudes: np.ndarray = field(init=False, repr=False, compare=False)
     #: (omega, phase, X, a) per component as floats, and the last (t, _linear_terms(t))
     _components: tuple = field(init=False, repr=False, compare=False)
+    #: (c, s) per component: linear theory at the absorption gauge is
+    #: r(t) sum (c cos(omega t + psi) + s sin(omega t + psi)); and the bound harmonic's phase
+    #: lag 2 k x_g there
+    _gauge_terms: tuple = field(init=False, repr=False, compare=False)
+    _gauge_harmonic_lag: float = field(init=False, repr=False, compare=False, default=0.0)
     _linear_cache: tuple | None = field(init=False, repr=False, compare=False, default=None)
 
     @property
@@ -173,6 +193,7 @@ class PistonPaddle:
         self._components = tuple(zip(self._omegas.tolist(), self._phases.tolist(),
                                      self._displacement_amplitudes.tolist(),
                                      self._elevation_amplitudes.tolist()))
+        self.set_gauge_distance(self.gauge_distance)
         if self.ramp_time is None:
             self.ramp_time = DEFAULT_RAMP_PERIODS * self.reference_period
         if self.ramp_time < 0.0:
@@ -250,6 +271,29 @@ class PistonPaddle:
         self.second_order_amplitude = 0.0
         self.bound_harmonic_amplitude = 0.0
 
+    def set_gauge_distance(self, distance: float | None) -> None:
+        """Set where the absorption's elevation is measured (m in front of the face; None: the
+        progressive wave at the face, the former reference) and its linear-theory terms."""
+        if distance is not None and not (math.isfinite(distance) and distance >= 0.0):
+            raise ValueError(f"PistonPaddle.gauge_distance must be finite and >= 0 m or None, "
+                             f"got {distance!r}")
+        self.gauge_distance = None if distance is None else float(distance)
+        terms = []
+        for omega, _, amp_x, amp_eta in self._components:
+            if self.gauge_distance is None:
+                terms.append((amp_eta, 0.0))
+                continue
+            period = 2.0 * math.pi / omega
+            k = float(wavenumber(period, self.depth, self.gravity))
+            lag = k * self.gauge_distance
+            near = piston_near_field(period, self.depth, self.gauge_distance, g=self.gravity)
+            # cos(arg - lag) = cos(arg) cos(lag) + sin(arg) sin(lag)
+            terms.append((amp_eta * math.cos(lag), amp_eta * math.sin(lag) + amp_x * near))
+        self._gauge_terms = tuple(terms)
+        self._gauge_harmonic_lag = (0.0 if self.gauge_distance is None
+                                    else 2.0 * self.wavenumber * self.gauge_distance)
+        self._linear_cache = None
+
     # --- target ---------------------------------------------------------------------------
     @property
     def amplitude(self) -> float:
@@ -262,29 +306,32 @@ class PistonPaddle:
         return float(np.sum(self._displacement_amplitudes)) + abs(self.second_order_amplitude)
 
     def _linear_terms(self, t: float):
-        """(sum X sin, sum X omega cos, sum a cos) of the linear components at time t.
+        """(sum X sin, sum X omega cos, sum a cos, linear theory at the absorption gauge) of
+        the linear components at time t.
 
         Plain floats (a solver stage asks for the motion several times at one t, and numpy's
         per-call cost on arrays of a few components is 20 us); the last result is kept."""
         cached = self._linear_cache
         if cached is not None and cached[0] == t:
             return cached[1]
-        x = u = eta = 0.0
-        for omega, phase, amp_x, amp_eta in self._components:
+        x = u = eta = eta_gauge = 0.0
+        for (omega, phase, amp_x, amp_eta), (c_g, s_g) in zip(self._components,
+                                                             self._gauge_terms):
             arg = omega * t + phase
             sin, cos = math.sin(arg), math.cos(arg)
             x += amp_x * sin
             u += amp_x * omega * cos
             eta += amp_eta * cos
-        self._linear_cache = (t, (x, u, eta))
-        return x, u, eta
+            eta_gauge += c_g * cos + s_g * sin
+        self._linear_cache = (t, (x, u, eta, eta_gauge))
+        return x, u, eta, eta_gauge
 
     def target_displacement(self, t: float) -> float:
         """Target displacement x_t(t) (m) from the rest position: r(t) (S/2) sin(omega t) for a
         regular wave, plus r(t)^2 X_2 sin(2 omega t) at order 2; r(t) sum X_n sin(omega_n t +
         psi_n) for a series."""
         r, _ = _ramp(t, self.ramp_time)
-        x, _, _ = self._linear_terms(t)
+        x, _, _, _ = self._linear_terms(t)
         out = r * x
         if self.second_order_amplitude:
             out += r * r * self.second_order_amplitude * math.sin(2.0 * self.omega * t)
@@ -293,7 +340,7 @@ class PistonPaddle:
     def target_velocity(self, t: float) -> float:
         """Target velocity u_t = dx_t/dt (m/s), ramp derivative included."""
         r, dr = _ramp(t, self.ramp_time)
-        x, u, _ = self._linear_terms(t)
+        x, u, _, _ = self._linear_terms(t)
         out = dr * x + r * u
         if self.second_order_amplitude:
             two_omega = 2.0 * self.omega
@@ -306,10 +353,22 @@ class PistonPaddle:
         """Target elevation at the paddle (m), linear theory: r(t) (H/2) cos(omega t) (plus
         r(t)^2 a_2 cos(2 omega t) at order 2), or r(t) sum a_n cos(omega_n t + psi_n)."""
         r, _ = _ramp(t, self.ramp_time)
-        _, _, eta = self._linear_terms(t)
+        _, _, eta, _ = self._linear_terms(t)
         out = r * eta
         if self.bound_harmonic_amplitude:
             out += r * r * self.bound_harmonic_amplitude * math.cos(2.0 * self.omega * t)
+        return out
+
+    def gauge_target_elevation(self, t: float) -> float:
+        """The absorption's reference (m): linear theory at the gauge ``gauge_distance`` in
+        front of the face, near field included (module docstring); target_elevation(t) when
+        gauge_distance is None."""
+        r, _ = _ramp(t, self.ramp_time)
+        _, _, _, eta = self._linear_terms(t)
+        out = r * eta
+        if self.bound_harmonic_amplitude:
+            out += r * r * self.bound_harmonic_amplitude * math.cos(
+                2.0 * self.omega * t - self._gauge_harmonic_lag)
         return out
 
     # --- corrected motion ---------------------------------------------------------------
@@ -317,7 +376,7 @@ class PistonPaddle:
         """u_a - D/tau: absorption velocity plus drift restoring term (m/s)."""
         u = 0.0
         if self.absorption:
-            error = eta_measured - self.target_elevation(t)
+            error = eta_measured - self.gauge_target_elevation(t)
             if self.drift_correction:
                 error -= self.error_mean
             u -= self.gain * error
@@ -368,7 +427,7 @@ class PistonPaddle:
             raise ValueError(f"PistonPaddle.update: eta_measured is not finite ({eta_measured!r})")
         d_offset = self._correction_velocity(t, eta_measured)
         if self.absorption and self.drift_correction:
-            error = eta_measured - self.target_elevation(t)
+            error = eta_measured - self.gauge_target_elevation(t)
             self.error_mean += dt * (error - self.error_mean) / self.drift_time
         self.offset += dt * d_offset
         self.time = t + dt
@@ -377,7 +436,8 @@ class PistonPaddle:
     _FIELDS = (
         "height", "period", "depth", "x0", "ramp_time", "absorption", "drift_correction",
         "drift_time", "absorption_gain", "gravity", "order", "component_frequency",
-        "component_amplitude", "component_phase", "x_coupling", "time", "offset", "error_mean",
+        "component_amplitude", "component_phase", "x_coupling", "gauge_distance", "time",
+        "offset", "error_mean",
     )
 
     def to_dict(self) -> dict:
@@ -397,9 +457,10 @@ class PistonPaddle:
         return cls(**data)
 
     @classmethod
-    def from_wave(cls, wave, depth: float, x0: float = 0.0,
-                  gravity: float = 9.81) -> "PistonPaddle":
-        """A fresh paddle for a resolved :class:`sphflume.scene.model.Wave` at depth h (m)."""
+    def from_wave(cls, wave, depth: float, x0: float = 0.0, gravity: float = 9.81,
+                  gauge_distance: float | None = None) -> "PistonPaddle":
+        """A fresh paddle for a resolved :class:`sphflume.scene.model.Wave` at depth h (m),
+        its absorption gauge ``gauge_distance`` (m) in front of the face."""
         series = {}
         if wave.type == "series":
             c = wave.components
@@ -418,13 +479,17 @@ class PistonPaddle:
             drift_time=wave.drift_time,
             absorption_gain=wave.absorption_gain,
             gravity=gravity,
+            gauge_distance=gauge_distance,
         )
 
     @classmethod
     def from_scene(cls, scene) -> "PistonPaddle":
-        """Build the paddle of a loaded :class:`sphflume.scene.Scene` (its ``paddle`` block)."""
+        """Build the paddle of a loaded :class:`sphflume.scene.Scene` (its ``paddle`` block),
+        with the absorption gauge where the flume measures: ABSORPTION_GAUGE_DX dx from the
+        face."""
         p = scene.paddle
         if p is None:
             raise ValueError("scene has no paddle")
         return cls.from_wave(p.wave, depth=scene.paddle_depth(), x0=p.x0,
-                             gravity=scene.numerics.gravity)
+                             gravity=scene.numerics.gravity,
+                             gauge_distance=ABSORPTION_GAUGE_DX * scene.numerics.dx)
