@@ -1,0 +1,223 @@
+"""Speed against error of the time step (issue #7): the Courant number and the sound speed.
+
+The acoustic condition sets the step of every breakwater run, dt = CFL h / (c0 + ...) with
+c0 = coef sqrt(g h_swl) (Monaghan & Kos 1999; the paper's CFL 0.2 and coef 16 give its
+3.3e-5 s at dx = 3.97 mm), so the cost of a simulated second is proportional to c0 / CFL. This
+script runs breakwater cases (`sphflume scene breakwater`, 10 s, one thread) with the numerics
+changed and nothing else, analyses each (`sphflume analyse`) and tabulates, per case, the
+cost (steps, particle-steps, wall time) and the statistics of the force and the incident
+wave against the run at CFL 0.2, coef 16 (the default, the paper's):
+
+    python validation/time_step.py --run [--cases d0.326_H0.14 ...] [--dx 0.02] [--jobs 2]
+    python validation/time_step.py            # tabulate what --out holds
+
+Variants: (CFL, coef) = (0.2, 16) reference, (0.2001, 16) its noise twin (a step 0.05 %
+longer: what differs from the reference is chaos, not the time step), (0.4, 16), (0.4, 10). Writes, under --out
+(default validation/out/time_step), one directory per run (scene.yaml, forces.nc, out/) and
+time_step.csv, time_step.md and time_step.png/pdf. Differences of the force statistics below
+the sampling noise of two waves per statistic (README: a median 22 % between runs that differ
+in round-off only) say nothing; the wave height at the toe, a mean over 3 periods, is steadier.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from sphflume.analysis.convergence import QUANTITIES, UNITS, run_quantities
+
+#: (CFL, coef); CFL 0.2001 is the reference's twin: a 0.05 % longer step, no systematic change,
+#: so its difference from the reference is the sampling noise of the statistics
+VARIANTS = ((0.2, 16.0), (0.2001, 16.0), (0.4, 16.0), (0.4, 10.0))
+REFERENCE = VARIANTS[0]
+CONFIG = "config/config.yaml"
+
+
+def run_dir(out: Path, case: str, dx: float, cfl: float, coef: float) -> Path:
+    return out / f"{case}_dx{dx:g}_cfl{cfl:g}_c{coef:g}"
+
+
+def run_one(out: Path, case: str, dx: float, cfl: float, coef: float, end_time: float) -> Path:
+    """Scene, run and analysis of one variant through the command line (as a user would)."""
+    d, H = (float(v[1:]) for v in case.split("_"))
+    where = run_dir(out, case, dx, cfl, coef)
+    where.mkdir(parents=True, exist_ok=True)
+    if (where / "out" / "summary.json").exists():
+        return where
+    scene = where / "scene.yaml"
+    cli = [sys.executable, "-m", "sphflume"]
+    subprocess.run(cli + ["scene", "breakwater", "--d", f"{d:g}", "--H", f"{H:g}", "--dx",
+                          f"{dx:g}", "--end-time", f"{end_time:g}", "--config", CONFIG,
+                          "-o", str(scene)], check=True)
+    data = yaml.safe_load(scene.read_text())
+    data.setdefault("numerics", {}).update(cfl=cfl, sound_speed_coef=coef)
+    scene.write_text(yaml.safe_dump(data, sort_keys=False))
+    with open(where / "run.log", "w") as log:
+        subprocess.run(cli + ["run", str(scene), "-o", str(where / "forces.nc"), "--threads",
+                              "1", "--resume"], check=True, stdout=log, stderr=log)
+    with open(where / "analyse.log", "w") as log:
+        subprocess.run(cli + ["analyse", str(where / "forces.nc"), "--config", CONFIG,
+                              "--case", case, "-o", str(where / "out")], check=True,
+                       stdout=log, stderr=log)
+    return where
+
+
+def escaped(where: Path) -> int:
+    """Particles escaped by the end of the run (the forces file's last count)."""
+    import xarray as xr
+    with xr.open_dataset(where / "forces.nc", decode_timedelta=False) as ds:
+        return int(ds.escaped_particles.values[-1])
+
+
+def failed_rows(where: Path) -> list[dict]:
+    """Rows (no values) for a run that stopped: its numerics and the solver's message."""
+    log = where / "run.log"
+    text = log.read_text() if log.exists() else ""
+    why = [line.split("simulation failed: ", 1)[1] for line in text.splitlines()
+           if "simulation failed: " in line]
+    if not why:
+        return []  # not run, or still running
+    data = yaml.safe_load((where / "scene.yaml").read_text())
+    case = re.search(r"d[0-9.]+_H[0-9.]+", data["name"]).group(0)
+    base = {"case": case, "dx_m": float(data["numerics"]["dx"]),
+            "cfl": float(data["numerics"]["cfl"]),
+            "sound_speed_coef": float(data["numerics"]["sound_speed_coef"]),
+            "status": "stopped: " + why[0]}
+    return [{**base, "quantity": q, "unit": UNITS[q], "value": np.nan} for q in QUANTITIES]
+
+
+def table(out: Path) -> pd.DataFrame:
+    rows = []
+    for scene in sorted(out.glob("*/scene.yaml")):
+        if not (scene.parent / "out" / "summary.json").exists():
+            rows += failed_rows(scene.parent)
+    for path in sorted(out.glob("*/out/summary.json")):
+        s = json.loads(path.read_text())
+        data = yaml.safe_load((path.parent.parent / "scene.yaml").read_text())["numerics"]
+        run = s["run"]
+        base = {"case": s["case"]["id"], "dx_m": run["dx_m"], "cfl": float(data["cfl"]),
+                "sound_speed_coef": float(data["sound_speed_coef"]), "n_fluid": run["n_fluid"],
+                "steps": run["steps"], "particle_steps": run["n_fluid"] * run["steps"],
+                "wall_seconds": run["wall_seconds"], "escaped": escaped(path.parent.parent),
+                "status": "ok"}
+        for name, value in run_quantities(s).items():
+            rows.append({**base, "quantity": name, "unit": UNITS[name],
+                         "value": np.nan if value is None else float(value)})
+    df = pd.DataFrame(rows)
+    if df.empty:
+        return df
+    ref = df[(df.cfl == REFERENCE[0]) & (df.sound_speed_coef == REFERENCE[1])]
+    key = ["case", "dx_m", "quantity"]
+    df = df.merge(ref[key + ["value", "particle_steps"]].rename(
+        columns={"value": "reference_value", "particle_steps": "reference_particle_steps"}),
+        on=key, how="left")
+    df["error_vs_reference"] = df.value / df.reference_value - 1.0
+    df["speed_up"] = df.reference_particle_steps / df.particle_steps
+    # per case: the variants in VARIANTS order (others last); quantities in QUANTITIES order
+    order = {q: i for i, q in enumerate(QUANTITIES)}
+    rank = {v: i for i, v in enumerate(VARIANTS)}
+    df["_q"] = df.quantity.map(order)
+    df["_v"] = [rank.get((a, b), len(rank)) for a, b in zip(df.cfl, df.sound_speed_coef)]
+    df = df.sort_values(["case", "dx_m", "_v", "_q"])
+    return df.drop(columns=["_q", "_v"]).reset_index(drop=True)
+
+
+def markdown(df: pd.DataFrame) -> str:
+    lines = ["| case | dx (m) | CFL | coef | steps | speed-up | escaped | "
+             + " | ".join(QUANTITIES) + " |", "|" + "---|" * (7 + len(QUANTITIES))]
+    for (case, dx, cfl, coef), g in df.groupby(["case", "dx_m", "cfl", "sound_speed_coef"],
+                                                sort=False):
+        by_q = g.set_index("quantity")
+        cells = []
+        for q in QUANTITIES:
+            v, e = by_q.value.get(q, np.nan), by_q.error_vs_reference.get(q, np.nan)
+            if not np.isfinite(v):
+                cells.append("–")
+            elif (cfl, coef) == REFERENCE:
+                cells.append(f"{v:.3g}")
+            else:
+                cells.append(f"{v:.3g} ({100 * e:+.0f} %)")
+        row = g.iloc[0]
+        if row.status != "ok":
+            lines.append(f"| {case} | {dx:g} | {cfl:g} | {coef:g} | – | – | – | "
+                         f"{row.status} |" + " |" * (len(QUANTITIES) - 1))
+            continue
+        lines.append(f"| {case} | {dx:g} | {cfl:g} | {coef:g} | {int(row.steps):,} | "
+                     f"{row.speed_up:.2f}× | {int(row.escaped)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def plot(df: pd.DataFrame, stem: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    from sphflume.plots import style
+    style.apply()
+    quantities = [q for q in QUANTITIES if q != "fmax_lowpass"]
+    fig, axes = plt.subplots(1, len(quantities), figsize=(11, 3.0), sharey=True)
+    cases = sorted(df.case.unique())
+    markers = dict(zip(cases, "osD^v"))
+    for ax, q in zip(axes, quantities):
+        g = df[df.quantity == q]
+        twin = np.isclose(g.cfl, VARIANTS[1][0]) & np.isclose(g.sound_speed_coef,
+                                                             VARIANTS[1][1])
+        for case in cases:
+            c = g[(g.case == case) & ~twin].sort_values("speed_up")
+            line, = ax.plot(c.speed_up, 100 * c.error_vs_reference, marker=markers[case],
+                            label=case)
+            t = g[(g.case == case) & twin]
+            ax.plot(t.speed_up, 100 * t.error_vs_reference, ls="none", marker=markers[case],
+                    mfc="none", mec=line.get_color(),
+                    label="noise twin (CFL 0.2001)" if case == cases[-1] else None)
+        ax.axhline(0, color="k", lw=0.6)
+        ax.set_title(q, fontsize=9)
+        ax.set_xlabel("speed-up (particle-steps)")
+    axes[0].set_ylabel("change vs CFL 0.2, coef 16 (%)")
+    axes[-1].legend(fontsize=7)
+    fig.suptitle("Time step: CFL 0.2 → 0.4 (×2), then coef 16 → 10 (×1.6); hollow: the "
+                 "reference's noise twin; runs that stopped are in the table only", fontsize=9)
+    fig.tight_layout()
+    for ext in ("png", "pdf"):
+        fig.savefig(f"{stem}.{ext}", dpi=150)
+    plt.close(fig)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--run", action="store_true", help="run the missing variants first")
+    ap.add_argument("--cases", nargs="+", default=["d0.326_H0.14", "d0.326_H0.08"])
+    ap.add_argument("--dx", type=float, default=0.02)
+    ap.add_argument("--end-time", type=float, default=10.0)
+    ap.add_argument("--jobs", type=int, default=2, help="runs at once (one thread each)")
+    ap.add_argument("--out", type=Path, default=Path("validation/out/time_step"))
+    args = ap.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    if args.run:
+        os.environ.setdefault("NUMBA_CACHE_DIR", str(Path(".numba_cache").resolve()))
+        with ThreadPoolExecutor(args.jobs) as pool:
+            futures = [pool.submit(run_one, args.out, case, args.dx, cfl, coef, args.end_time)
+                       for case in args.cases for cfl, coef in VARIANTS]
+            for f in futures:
+                print(f"done: {f.result()}", flush=True)
+    df = table(args.out)
+    if df.empty:
+        print(f"no analysed runs under {args.out}", file=sys.stderr)
+        return 1
+    df.to_csv(args.out / "time_step.csv", index=False)
+    md = markdown(df)
+    (args.out / "time_step.md").write_text(md)
+    plot(df, args.out / "time_step")
+    print(md)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
