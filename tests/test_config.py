@@ -114,7 +114,7 @@ def test_workflow_stops_on_a_bad_config_naming_the_key(root, tmp_path):
                           "-d", str(tmp_path), "--cores", "1", "-n", "--configfile", str(path)],
                          capture_output=True, text=True, timeout=300)
     assert out.returncode != 0
-    assert "analysis.window: [1.0, 30.0] ends after resolution.end_time = 4.5 s" in (
+    assert "analysis.window: [1.0, 30.0] ends after resolution.end_time = 5 s" in (
         out.stdout + out.stderr)
 
 

@@ -9,8 +9,10 @@ cases:
 resolution:
   profile: smoke
   dx: 0.04
-  end_time: 4.5          # s: 3.5 periods (the first wave reaches the wall at 3.5 s); 20-40 s of solver time per case on one core
+  end_time: 5.0          # s: 3.8 periods (the first wave reaches the wall at 3.5 s); 20-40 s of solver time per case on one core
 analysis:
-  window: [2.5, 4.5]     # s, inside the run: one wave per case
+  window: [2.5, 5.0]     # s, inside the run: one wave per case (to 4.5 s the d0.326 wave,
+                         # its force segment from 3.51 s since the absorption reference at its
+                         # gauge, stop 8, did not fit)
 resources:
   threads: 1

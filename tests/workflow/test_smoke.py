@@ -1,5 +1,5 @@
 """Smoke test: the whole workflow really runs (no dry run) on the tiny config
-(tests/data/tiny_config.yaml: 2 cases, dx = 0.04 m, 4.5 s simulated, window 2.5-4.5 s) with the local
+(tests/data/tiny_config.yaml: 2 cases, dx = 0.04 m, 5 s simulated, window 2.5-5 s) with the local
 profile, as `make results` runs it.
 
 One module-scoped run feeds every test here: the final targets exist and are well-formed,
@@ -109,7 +109,11 @@ def test_case_summaries_match_the_config(smoke):
             # no water reaches the wall (measured: the force is 0 throughout, to 5 s), so no
             # wave, and the summary says so instead of failing
             assert "fmax" not in s["maxima"]["raw"]["total"]
-            assert (per_wave["n_maxima"] == 0).all() and (per_wave["F_max"] == 0).all()
+            raw = per_wave[per_wave.signal == "raw"]
+            assert (raw["n_maxima"] == 0).all() and (raw["F_max"] == 0).all()
+            # the low-passed zero signal may carry the filter's round-off (1e-9 N/m seen with
+            # the window to 5 s), which the peak finder can take for a maximum
+            assert (per_wave["F_max"].abs() < 1e-6).all()
 
 
 def test_forces_nc_has_units_and_long_names(smoke):
