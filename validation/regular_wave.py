@@ -20,8 +20,9 @@ Usage: python validation/regular_wave.py [--dx 0.02] [--alpha A] [--delta D] [--
 KEY=VALUE`` a numerics field (e.g. ``cfl=0.4``, ``sound_speed_coef=10``: the time-step study
 of issue #7); the scene's defaults otherwise. Also reported: the phase of each gauge against
 linear theory from the paddle's measured velocity (a progressive wave's elevation is in
-phase with the piston velocity at x = 0 and lags it by k x), as its mean over the gauges. Writes scene.yaml, forces.nc, gauges.csv, summary.json and
-regular_wave.png into --out, and prints the numbers.
+phase with the piston velocity at x = 0 and lags it by k x), as its mean over the gauges.
+Writes scene.yaml, forces.nc, gauges.csv, summary.json and regular_wave.png into --out, and
+prints the numbers.
 """
 from __future__ import annotations
 
@@ -175,10 +176,11 @@ def main(argv=None) -> int:
 def plot(x, heights, z, k_lin, summary, stem: Path):
     import matplotlib.pyplot as plt
     style.apply()
+    target_mm = 1e3 * summary["height_target_m"]
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.5, 5.0), sharex=True)
     ax1.plot(x, 1e3 * heights, "o-", label="SPH, 2|Z|")
-    ax1.axhline(1e3 * summary['height_target_m'], color="k", ls="--", label="target H")
-    ax1.axhspan(1e3 * summary['height_target_m'] * (1 - HEIGHT_TOLERANCE), 1e3 * summary['height_target_m'] * (1 + HEIGHT_TOLERANCE),
+    ax1.axhline(target_mm, color="k", ls="--", label="target H")
+    ax1.axhspan(target_mm * (1 - HEIGHT_TOLERANCE), target_mm * (1 + HEIGHT_TOLERANCE),
                 color="0.9", label="±7 %")
     band = summary.get("band_1_2_wavelengths_m")
     if band:
@@ -194,8 +196,9 @@ def plot(x, heights, z, k_lin, summary, stem: Path):
     ax2.set_xlabel("distance from the paddle x (m)")
     ax2.set_ylabel("phase - phase at first gauge (rad)")
     ax2.legend(fontsize=8)
-    fig.suptitle(f"Regular wave H = {summary['height_target_m']:g} m, T = {summary['period_s']:g} s, h = {DEPTH} m, "
-                 f"dx = {summary['dx_m']:g} m", fontsize=10)
+    fig.suptitle(f"Regular wave H = {summary['height_target_m']:g} m, "
+                 f"T = {summary['period_s']:g} s, h = {DEPTH} m, dx = {summary['dx_m']:g} m",
+                 fontsize=10)
     fig.tight_layout()
     for ext in ("png", "pdf"):
         fig.savefig(f"{stem}.{ext}", dpi=150)

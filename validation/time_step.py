@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import xarray as xr
 import yaml
 
 from sphflume.analysis.convergence import QUANTITIES, UNITS, run_quantities
@@ -73,7 +74,6 @@ def run_one(out: Path, case: str, dx: float, cfl: float, coef: float, end_time: 
 
 def escaped(where: Path) -> int:
     """Particles escaped by the end of the run (the forces file's last count)."""
-    import xarray as xr
     with xr.open_dataset(where / "forces.nc", decode_timedelta=False) as ds:
         return int(ds.escaped_particles.values[-1])
 

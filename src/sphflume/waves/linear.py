@@ -129,11 +129,12 @@ def evanescent_wavenumbers(period, depth, n_modes: int = 20, g: float = 9.81):
 
     h = float(depth)
     nu = float(angular_frequency(period)) ** 2 * h / g
+    def f(y):  # y = k_n h; changes sign on each interval: -inf just above lo, +nu at hi
+        return y * np.tan(y) + nu
+
     roots = []
     for n in range(1, int(n_modes) + 1):
         lo, hi = (n - 0.5) * np.pi, n * np.pi
-        # y tan y + nu changes sign on (lo, hi): -inf just above lo, +nu at hi
-        f = lambda y: y * np.tan(y) + nu  # noqa: E731
         eps = 1e-12 * hi
         roots.append(brentq(f, lo + eps, hi - eps, xtol=1e-14) / h)
     return np.array(roots)

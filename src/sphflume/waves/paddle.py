@@ -193,7 +193,7 @@ class PistonPaddle:
         self._components = tuple(zip(self._omegas.tolist(), self._phases.tolist(),
                                      self._displacement_amplitudes.tolist(),
                                      self._elevation_amplitudes.tolist()))
-        self.set_gauge_distance(self.gauge_distance)
+        self._init_gauge_terms()
         if self.ramp_time is None:
             self.ramp_time = DEFAULT_RAMP_PERIODS * self.reference_period
         if self.ramp_time < 0.0:
@@ -271,9 +271,10 @@ class PistonPaddle:
         self.second_order_amplitude = 0.0
         self.bound_harmonic_amplitude = 0.0
 
-    def set_gauge_distance(self, distance: float | None) -> None:
-        """Set where the absorption's elevation is measured (m in front of the face; None: the
-        progressive wave at the face, the former reference) and its linear-theory terms."""
+    def _init_gauge_terms(self) -> None:
+        """Linear-theory terms of the absorption's reference at ``gauge_distance`` (None: the
+        progressive wave at the face, the former reference)."""
+        distance = self.gauge_distance
         if distance is not None and not (math.isfinite(distance) and distance >= 0.0):
             raise ValueError(f"PistonPaddle.gauge_distance must be finite and >= 0 m or None, "
                              f"got {distance!r}")
@@ -292,7 +293,6 @@ class PistonPaddle:
         self._gauge_terms = tuple(terms)
         self._gauge_harmonic_lag = (0.0 if self.gauge_distance is None
                                     else 2.0 * self.wavenumber * self.gauge_distance)
-        self._linear_cache = None
 
     # --- target ---------------------------------------------------------------------------
     @property
