@@ -193,9 +193,10 @@ def config_error(config) -> str:
 
 def test_analysis_window_longer_than_the_run(root):
     config = tiny_config(root)
-    config["analysis"]["window"] = [1.0, 5.0]  # end_time 4.5 s
-    assert "analysis.window: [1.0, 5.0] ends after resolution.end_time = 4.5 s (allowed: " \
-           "end <= 4.5" in config_error(config)
+    end_time = config["resolution"]["end_time"]
+    config["analysis"]["window"] = [1.0, end_time + 0.5]
+    assert (f"analysis.window: [1.0, {end_time + 0.5}] ends after resolution.end_time = "
+            f"{end_time:g} s (allowed: end <= {end_time:g}") in config_error(config)
     config["analysis"]["window"] = [2.5, 2.0]
     assert "analysis.window: [2.5, 2.0] does not start before it ends" in config_error(config)
     # the defaults count too: end_time 10 s with the default window [8, 20]
