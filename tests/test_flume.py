@@ -71,6 +71,17 @@ def test_still_water_volume_gives_the_mean_level(still_run):
     assert np.all(np.abs(volume - volume[0]) / length < 1e-3)
 
 
+def test_still_water_paddle_gauge_reads_zero(still_run):
+    # the absorption gauge 2 dx in front of the paddle, less its reading after the settle:
+    # still water reads 0 there (the datum is subtracted) and its reference is 0 (H = 1e-6 m)
+    ds = still_run
+    assert ds.attrs["paddle_gauge_distance_m"] == pytest.approx(2 * ds.attrs["dx_m"])
+    eta = ds.paddle_gauge_elevation.values
+    assert abs(eta[0]) < 1e-12  # the first sample is the settled state the datum was read on
+    assert np.all(np.abs(eta) < 0.003)
+    assert np.all(np.abs(ds.paddle_gauge_target.values) < 1e-6)
+
+
 def test_still_water_gauges_guard(still_run):
     # a guard against gross errors (e.g. a drifting paddle), not the 2 mm target above
     eta = still_run.gauge_elevation.values[:, still_run.time.values > 0.3]

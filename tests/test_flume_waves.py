@@ -37,6 +37,14 @@ def test_series_paddle_in_the_run_loop_and_resume(series_scene, tmp_path):
     paddle = scene.make_paddle()
     expected = [paddle.position_at(t) for t in ds.time.values]  # no absorption: x = x0 + x_t
     assert np.allclose(ds.paddle_position.values, expected, rtol=0, atol=1e-12)
+    # the absorption's reference is recorded beside what its gauge reads (off here: both are
+    # recorded all the same), at 2 dx in front of the face
+    assert ds.attrs["paddle_gauge_distance_m"] == pytest.approx(2 * 0.04)
+    assert paddle.gauge_distance == pytest.approx(2 * 0.04)
+    target = [paddle.gauge_target_elevation(t) for t in ds.time.values]
+    assert np.allclose(ds.paddle_gauge_target.values, target, rtol=0, atol=1e-15)
+    assert ds.paddle_gauge_elevation.attrs["units"] == "m"
+    assert np.all(np.isfinite(ds.paddle_gauge_elevation.values))
     assert float(ds.attrs["wave_height_m"]) == pytest.approx(
         4 * np.sqrt(0.5 * (0.03**2 + 0.02**2)), rel=1e-6)
     assert float(ds.attrs["wave_period_s"]) == pytest.approx(1.3, rel=1e-9)

@@ -23,6 +23,7 @@ def sample(rng, t):
             "probe_dry": (rng.random(3) < 0.3).astype(np.int8),
             "gauge_elevation": rng.normal(0, 0.05, 2),
             "paddle_position": 0.01 * np.sin(t), "paddle_velocity": 0.01 * np.cos(t),
+            "paddle_gauge_elevation": 0.02 * np.cos(t), "paddle_gauge_target": 0.021 * np.cos(t),
             "escaped_particles": int(t * 10), "fluid_volume": 1.3 + 1e-4 * np.sin(t)}
 
 
@@ -77,7 +78,8 @@ def test_netcdf_contract_units_long_names_and_attrs(tmp_path):
     ds = read_series(path)
     assert set(ds.dims) == {"time", "panel", "probe", "gauge"}
     for name in ["wall_force", "hydrostatic_force", "probe_pressure", "probe_dry",
-                 "gauge_elevation", "paddle_position", "paddle_velocity", "escaped_particles",
+                 "gauge_elevation", "paddle_position", "paddle_velocity", "paddle_gauge_elevation",
+                 "paddle_gauge_target", "escaped_particles",
                  "fluid_volume", "time", "probe_x", "probe_z", "probe_panel", "gauge_x", "panel", "probe",
                  "gauge"]:
         assert name in ds.variables, name
@@ -225,10 +227,11 @@ def test_append_speed_1e5_samples_of_100_probes():
     for i in range(n):
         rec.append(i * 1e-3, {"wall_force": force, "probe_pressure": p, "probe_dry": dry,
                               "gauge_elevation": eta, "paddle_position": 0.0,
-                              "paddle_velocity": 0.0, "escaped_particles": 0,
+                              "paddle_velocity": 0.0, "paddle_gauge_elevation": 0.0,
+                              "paddle_gauge_target": 0.0, "escaped_particles": 0,
                               "fluid_volume": 1.3})
     elapsed = time.perf_counter() - start
-    print(f"\nSeriesRecorder: {n} appends of 7 series ({n_probe} probes) in {elapsed:.2f} s "
+    print(f"\nSeriesRecorder: {n} appends of 9 series ({n_probe} probes) in {elapsed:.2f} s "
           f"= {elapsed / n * 1e6:.1f} us per sample")
     assert rec.n_samples == n
     assert rec.series("probe_pressure").shape == (n, n_probe)

@@ -96,23 +96,45 @@ def main(argv=None) -> int:
           f"{'PASS' if ok else 'FAIL'} (10 %, 15 deg); wall {wall:.0f} s, "
           f"{result.steps} steps")
     (out / "components.csv").write_text("\n".join(rows) + "\n")
+    # what the absorption saw: its gauge 2 dx in front of the face against its reference
+    # (linear theory of the commanded motion there), per component over the same window
+    eta_g = ds.paddle_gauge_elevation.values.astype(float)
+    ref_g = ds.paddle_gauge_target.values.astype(float)
+    z_g, z_ref = harmonic_amplitudes(t[inside], np.vstack([eta_g[inside], ref_g[inside]]),
+                                     1.0 / PERIODS)
+    gauge_ratio = np.abs(z_g) / np.abs(z_ref)
+    gauge_phase = np.degrees(np.angle(z_g / z_ref))
+    for T, r, e in zip(PERIODS, gauge_ratio, gauge_phase):
+        print(f"paddle gauge ({ds.attrs['paddle_gauge_distance_m']:.3g} m in front of the face), "
+              f"T = {T:.4f} s: measured / reference {r:.3f}, phase {e:+.1f} deg")
     summary = {"dx_m": args.dx, "absorption": not args.no_absorption, "flume_length_m": length, "x_coupling_m": X_COUPLING,
                "window_s": [t0, t1], "reflection_back_s": t_refl,
                "n_fluid": int(job.solver.n), "steps": result.steps, "wall_seconds": wall,
                "periods_s": PERIODS.tolist(), "amplitudes_m": amplitudes.tolist(),
                "amplitude_ratio": ratio.tolist(),
                "phase_error_deg": phase_error.tolist(), "rms_error_m": rms, "pass": ok,
+               "paddle_gauge_ratio": gauge_ratio.tolist(),
+               "paddle_gauge_phase_deg": gauge_phase.tolist(),
                "tolerances": {"amplitude": AMPLITUDE_TOLERANCE,
                               "phase_deg": PHASE_TOLERANCE_DEG}}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
     style.apply()
-    fig, ax = style.figure(height=2.6)
+    fig, (ax, ax_g) = style.figure(nrows=2, height=4.6, sharex=True)
+    ax_g.axvspan(t0, t1, color=style.COLORS["grey"], alpha=0.15, lw=0)
+    ax_g.plot(t, 1e3 * ref_g, color=style.COLORS["black"], ls="--",
+              label="absorption reference (linear theory at its gauge)")
+    ax_g.plot(t, 1e3 * eta_g, color=style.OURS, label="SPH at the absorption gauge")
+    ax_g.set_xlabel("t (s)")
+    ax_g.set_ylabel("elevation (mm)")
+    ax_g.set_title(f"At the paddle ({ds.attrs['paddle_gauge_distance_m']:.3g} m in front): "
+                   f"measured / reference {gauge_ratio[0]:.2f}, {gauge_ratio[1]:.2f}; "
+                   f"phase {gauge_phase[0]:+.0f}, {gauge_phase[1]:+.0f} deg")
+    ax_g.legend(loc="lower left")
     ax.axvspan(t0, t1, color=style.COLORS["grey"], alpha=0.15, lw=0, label="analysis window")
     ax.plot(t, 1e3 * target(t, amplitudes), color=style.COLORS["black"], ls="--",
             label="target at x_c")
     ax.plot(t, 1e3 * eta, color=style.OURS, label=f"SPH gauge at x_c (dx = {args.dx:g} m)")
-    ax.set_xlabel("t (s)")
     ax.set_ylabel("elevation (mm)")
     ax.set_title(f"Coupling, bichromatic target at x_c = {X_COUPLING:g} m: amplitude ratios "
                  f"{ratio[0]:.2f}, {ratio[1]:.2f}; phase errors {phase_error[0]:+.0f}, "

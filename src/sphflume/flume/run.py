@@ -149,7 +149,8 @@ class FlumeRun:
         if self.probes.block_names:
             names += ["block_force_x", "block_force_z"]
         if self.scene.paddle is not None:
-            names += ["paddle_position", "paddle_velocity"]
+            names += ["paddle_position", "paddle_velocity", "paddle_gauge_elevation",
+                      "paddle_gauge_target"]
         return names
 
     # ------------------------------------------------------------------ paddle
@@ -189,6 +190,11 @@ class FlumeRun:
         if self.paddle is not None:
             values["paddle_position"] = self.paddle.displacement
             values["paddle_velocity"] = self.paddle.velocity(s.time, self.eta_paddle)
+            # the absorption gauge read now (the loop reads it again, the same, before the
+            # next step), and its reference
+            values["paddle_gauge_elevation"] = (float(self.probes.gauge_elevation(
+                s, x=[self._paddle_gauge_x()])[0]) - self.paddle_datum)
+            values["paddle_gauge_target"] = self.paddle.gauge_target_elevation(s.time)
         self.recorder.append(s.time, values)
 
     def _snapshot(self):
@@ -396,6 +402,8 @@ class FlumeRun:
             "still_water_surface_length_m": self.surface_length,
             "paddle_gauge_datum_m": self.paddle_datum,
         }
+        if self.paddle is not None:
+            meta["paddle_gauge_distance_m"] = ABSORPTION_GAUGE_DX * sc.numerics.dx
         if self.refinement is not None:
             meta.update(self._refinement_metadata())
         if sc.paddle is not None:

@@ -98,6 +98,14 @@ CONTRACT_SERIES: dict[str, SeriesSpec] = {s.name: s for s in (
     SeriesSpec("paddle_position", None, "m",
                "horizontal position of the piston paddle relative to its rest position"),
     SeriesSpec("paddle_velocity", None, "m s-1", "horizontal velocity of the piston paddle"),
+    SeriesSpec("paddle_gauge_elevation", None, "m",
+               "free-surface elevation at the paddle's absorption gauge (moving with the "
+               "paddle, attribute paddle_gauge_distance_m in front of its face), less the "
+               "reading there after the settle (paddle_gauge_datum_m): what the active "
+               "absorption measures"),
+    SeriesSpec("paddle_gauge_target", None, "m",
+               "the absorption's reference elevation at its gauge: linear wave theory of "
+               "the commanded motion there, evanescent near field included"),
     SeriesSpec("fluid_volume", None, "m2",
                "volume of the fluid per metre of width: sum of mass / density over the fluid "
                "particles in the interactions (escaped ones excluded)"),
