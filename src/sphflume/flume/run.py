@@ -123,6 +123,9 @@ class FlumeRun:
                                           vtk_directory=self._vtk_dir()) if times.size else None
         self.eta_paddle = 0.0
         self.paddle_datum = 0.0
+        #: (solver, step, time, reading): the absorption gauge's last raw reading, so that a
+        #: record and the next step's absorption read the same state once
+        self._gauge_reading = None
         # length of the still-water surface (m): the top particle row of the initial lattice,
         # one dx per particle; a change of fluid_volume over it is a mean water level change
         dx = self.scene.numerics.dx
@@ -158,18 +161,32 @@ class FlumeRun:
         p = self.paddle
         return p.displacement_at(t), 0.0, p.velocity(t, self.eta_paddle), 0.0
 
+    def _paddle_gauge_distance(self) -> float:
+        """Distance (m) of the absorption's elevation gauge in front of the paddle face:
+        ABSORPTION_GAUGE_DX dx (the scene's dx: after a split too)."""
+        return ABSORPTION_GAUGE_DX * self.scene.numerics.dx
+
     def _paddle_gauge_x(self) -> float:
-        """x (m) of the absorption's elevation gauge: ABSORPTION_GAUGE_DX dx in front of the
-        paddle face (the scene's dx: after a split too)."""
-        return self.paddle.position + ABSORPTION_GAUGE_DX * self.scene.numerics.dx
+        """x (m) of the absorption's elevation gauge."""
+        return self.paddle.position + self._paddle_gauge_distance()
+
+    def _paddle_gauge_reading(self) -> float:
+        """Raw SPH surface elevation at the absorption gauge for the solver's current state
+        (m, datum not removed), read once per state."""
+        s = self.solver
+        cached = self._gauge_reading
+        if cached is not None and cached[0] is s and cached[1] == s.step_count \
+                and cached[2] == s.time:
+            return cached[3]
+        value = float(self.probes.gauge_elevation(s, x=[self._paddle_gauge_x()])[0])
+        self._gauge_reading = (s, s.step_count, s.time, value)
+        return value
 
     def _measure_paddle_elevation(self):
         """Elevation just in front of the paddle face (2 dx into the fluid), relative to the
         reading there at t = 0 (so that the representation offset of the SPH surface, a
         fraction of dx, does not drive the absorption)."""
-        x = self._paddle_gauge_x()
-        self.eta_paddle = (float(self.probes.gauge_elevation(self.solver, x=[x])[0])
-                           - self.paddle_datum)
+        self.eta_paddle = self._paddle_gauge_reading() - self.paddle_datum
 
     # ------------------------------------------------------------------ records
     def _record(self):
@@ -190,10 +207,9 @@ class FlumeRun:
         if self.paddle is not None:
             values["paddle_position"] = self.paddle.displacement
             values["paddle_velocity"] = self.paddle.velocity(s.time, self.eta_paddle)
-            # the absorption gauge read now (the loop reads it again, the same, before the
-            # next step), and its reference
-            values["paddle_gauge_elevation"] = (float(self.probes.gauge_elevation(
-                s, x=[self._paddle_gauge_x()])[0]) - self.paddle_datum)
+            # the absorption gauge now (the next step's absorption reuses the reading) and
+            # its reference
+            values["paddle_gauge_elevation"] = self._paddle_gauge_reading() - self.paddle_datum
             values["paddle_gauge_target"] = self.paddle.gauge_target_elevation(s.time)
         self.recorder.append(s.time, values)
 
@@ -242,6 +258,7 @@ class FlumeRun:
             getattr(s, k)[:] = arrays[f"solver.{k}"]
         s.time, s.step_count, s.dt = float(meta["time"]), int(meta["step"]), float(meta["dt"])
         s.escaped_total = int(meta["escaped_total"])
+        self._gauge_reading = None  # the state was replaced in place
         s.stats.steps = int(meta["stat_steps"])
         self.wall_seconds_before = float(meta["wall_seconds"])
         self.eta_paddle = float(meta["eta_paddle"])
@@ -266,8 +283,8 @@ class FlumeRun:
                 self.log(f"settling the initial lattice for {t:g} s (damped, walls at rest)")
             self.solver.settle(t)
         if self.paddle is not None:
-            x = self._paddle_gauge_x()
-            self.paddle_datum = float(self.probes.gauge_elevation(self.solver, x=[x])[0])
+            self._gauge_reading = None  # the settle moved the particles at the same step and t
+            self.paddle_datum = self._paddle_gauge_reading()
 
     def run(self, stop_at: float | None = None) -> RunResult | None:
         """Run to the scene's end time and write the outputs. With ``stop_at`` (tests: a run
@@ -403,7 +420,7 @@ class FlumeRun:
             "paddle_gauge_datum_m": self.paddle_datum,
         }
         if self.paddle is not None:
-            meta["paddle_gauge_distance_m"] = ABSORPTION_GAUGE_DX * sc.numerics.dx
+            meta["paddle_gauge_distance_m"] = self._paddle_gauge_distance()
         if self.refinement is not None:
             meta.update(self._refinement_metadata())
         if sc.paddle is not None:
