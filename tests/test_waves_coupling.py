@@ -6,7 +6,7 @@ import pytest
 import xarray as xr
 
 from sphflume.waves import linear
-from sphflume.waves.coupling import (decompose, paddle_phase, periodogram,
+from sphflume.waves.coupling import (calibrate_components, decompose, paddle_phase, periodogram,
                                      piston_displacement_amplitude, read_elevation_series,
                                      significant_components, uniform_series)
 from sphflume.waves.dispersion import wavenumber
@@ -175,3 +175,64 @@ def test_series_paddle_velocity_checkpoint_and_guards():
     with pytest.raises(ValueError, match="equal length"):
         PistonPaddle(depth=D, component_frequency=[0.5, 0.6], component_amplitude=[0.01],
                      component_phase=[0.0])
+
+
+def test_calibration_divides_out_what_the_flume_does_to_each_component():
+    # a "flume" that damps and delays each component by its own factor: after one pass the
+    # corrected drive gives the target exactly (the flume is linear per component)
+    t_rec = np.arange(260) / 50.0
+    periods = (1.3, 1.3 * 2 / 3)
+    wanted = decompose(t_rec, 0.04 * np.cos(2 * np.pi * t_rec / periods[0] + 0.7)
+                       + 0.025 * np.cos(2 * np.pi * t_rec / periods[1] - 2.1))
+    response = np.array([0.85 * np.exp(-0.3j), 0.7 * np.exp(0.2j)])
+
+    def flume(drive, t):
+        z = drive.amplitude * np.exp(1j * drive.phase) * response
+        return np.real(np.exp(2j * np.pi * np.multiply.outer(t, drive.frequency)) @ z) + 0.003
+
+    t = np.arange(2.0, 9.0, 0.001)
+    first = calibrate_components(wanted, t, flume(wanted, t), window=(4.0, 8.0))
+    assert first.amplitude == pytest.approx(wanted.amplitude / np.abs(response), rel=1e-9)
+    assert first.phase == pytest.approx(wanted.phase - np.angle(response), abs=1e-9)
+    assert np.max(np.abs(flume(first, t) - 0.003 - wanted.elevation(t))) < 1e-9
+    # a second pass from the corrected drive changes nothing
+    again = calibrate_components(first, t, flume(first, t), target=wanted)
+    assert again.amplitude == pytest.approx(first.amplitude, rel=1e-9)
+    with pytest.raises(ValueError, match="same frequencies"):
+        calibrate_components(wanted, t, flume(wanted, t),
+                             target=decompose(t_rec, np.cos(2 * np.pi * t_rec)))
+
+
+def test_scene_calibrate_command_writes_the_corrected_components(tmp_path, capsys):
+    from sphflume.cli import main
+    from sphflume.scene import load_scene, write_scene
+    from sphflume.validation.waves import coupling_flume
+
+    record = tmp_path / "target.csv"
+    t_rec = np.arange(260) / 50.0
+    record.write_text("time,elevation\n" + "".join(
+        f"{a!r},{b!r}\n" for a, b in zip(t_rec.tolist(), bichromatic(t_rec).tolist())))
+    scene = coupling_flume(record, PERIODS, 1.0, 7.0, 0.05, depth=D, warn=False)
+    scene_path = write_scene(scene, tmp_path / "scene.yaml")
+    # the "run": each component damped and delayed by its own factor at the gauge g0
+    response = np.array([0.8 * np.exp(-0.2j), 0.6 * np.exp(0.1j)])
+    c = scene.paddle.wave.components
+    z = np.array(c.amplitude) * np.exp(1j * np.array(c.phase))
+    t = np.arange(0.0, 7.0, 0.001)
+    eta = np.real(np.exp(2j * np.pi * np.multiply.outer(t, c.frequency)) @ (z * response))
+    forces = tmp_path / "forces.nc"
+    xr.Dataset({"gauge_elevation": (("gauge", "time"), eta[None, :])},
+               coords={"time": t, "gauge": ["g0"]}).to_netcdf(forces)
+    out = tmp_path / "calibrated.yaml"
+    argv = ["scene", "calibrate", str(scene_path), str(forces), "--gauge", "g0",
+            "--window", "4", "6.6", "-o", str(out)]
+    assert main(argv) == 0
+    new = load_scene(out, warn=False).paddle.wave.components
+    z_new = np.array(new.amplitude) * np.exp(1j * np.array(new.phase))
+    assert np.allclose(z_new, z / response, rtol=1e-9, atol=1e-12)
+    assert "1.250x" in capsys.readouterr().out  # the 1.3 s component: 1 / 0.8
+    # input errors name the field and what is allowed
+    assert main(argv[:4] + ["--gauge", "nope"] + argv[6:]) == 2
+    assert "'nope' is not a gauge" in capsys.readouterr().err
+    assert main(argv[:6] + ["--window", "6", "4"] + argv[9:]) == 2
+    assert "not after start" in capsys.readouterr().err

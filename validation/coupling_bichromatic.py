@@ -7,10 +7,17 @@ analysed over a window after both components have arrived and before the end-wal
 comes back; each component's amplitude must be within 10 % and its phase within 15 degrees of
 the target (issue #8).
 
+With ``--calibrate`` a second pass follows, as a laboratory calibrates its wavemaker: the
+components the first run delivered at x_c are compared with the target and the record that
+drives the paddle is corrected per component (``sphflume.waves.coupling.calibrate_components``:
+Z_next = Z_target^2 / Z_measured), then the flume is run again from the start and judged
+against the same target.
+
 Usage: python validation/coupling_bichromatic.py [--dx 0.025] [--threads N]
-           [--amplitude-scale 1.0] [--out validation/out/coupling]
+           [--amplitude-scale 1.0] [--calibrate] [--out validation/out/coupling]
 Writes target.csv (the record), scene.yaml, forces.nc, components.csv, summary.json and
-coupling.png into --out, and prints the numbers.
+coupling.png into --out (the calibrated pass: the same in --out/calibrated, its driving
+record as drive.csv), and prints the numbers.
 """
 from __future__ import annotations
 
@@ -25,6 +32,7 @@ import xarray as xr
 from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.validation.waves import clean_window, coupling_flume, harmonic_amplitudes, run_flume
+from sphflume.waves.coupling import calibrate_components, decompose
 
 DEPTH = 0.326
 PERIODS = np.array([1.3, 1.3 * 2.0 / 3.0])  # common period 2.6 s
@@ -51,17 +59,50 @@ def main(argv=None) -> int:
                     help="multiply the target amplitudes (smaller: closer to linear theory)")
     ap.add_argument("--no-absorption", action="store_true",
                     help="turn the paddle's active absorption off (diagnostic)")
+    ap.add_argument("--calibrate", action="store_true",
+                    help="then correct the driving record per component and run again")
     args = ap.parse_args(argv)
-    out = args.out
     amplitudes = AMPLITUDES * args.amplitude_scale
-    out.mkdir(parents=True, exist_ok=True)
-
-    record = out / "target.csv"
+    args.out.mkdir(parents=True, exist_ok=True)
     t_rec = np.arange(260) / 50.0  # two common periods (5.2 s) at 50 Hz
-    record.write_text("# synthetic bichromatic elevation at the coupling section x_c = 1.0 m\n"
-                      "time,elevation\n" + "".join(f"{a!r},{b!r}\n" for a, b in
-                                                  zip(t_rec.tolist(),
-                                                      target(t_rec, amplitudes).tolist())))
+    record = write_record(args.out / "target.csv", t_rec, target(t_rec, amplitudes),
+                          "synthetic bichromatic elevation at the coupling section x_c = 1.0 m")
+    first = run_pass(args, record, args.out, amplitudes, "")
+    if not args.calibrate:
+        return 0 if first["pass"] else 1
+    t0, t1 = first["window_s"]
+    ds = xr.open_dataset(args.out / "forces.nc", decode_timedelta=False)
+    wanted = decompose(t_rec, target(t_rec, amplitudes))
+    drive = calibrate_components(wanted, ds.time.values,
+                                 ds.gauge_elevation.sel(gauge="g0").values.astype(float),
+                                 window=(t0, t1))
+    ds.close()
+    gain = drive.amplitude / wanted.amplitude
+    shift = np.degrees((drive.phase - wanted.phase + np.pi) % (2 * np.pi) - np.pi)
+    print("calibration: amplitude gain " + ", ".join(f"{g:.3f}" for g in gain)
+          + "; phase shift " + ", ".join(f"{p:+.1f}" for p in shift) + " deg", flush=True)
+    calibrated = args.out / "calibrated"
+    calibrated.mkdir(exist_ok=True)
+    drive_path = write_record(calibrated / "drive.csv", t_rec, drive.elevation(t_rec),
+                              "driving record after one calibration pass (coupling_bichromatic.py)")
+    second = run_pass(args, drive_path, calibrated, amplitudes, " (calibrated)",
+                      extra={"calibration_gain": gain.tolist(),
+                             "calibration_phase_shift_deg": shift.tolist(),
+                             "first_pass_amplitude_ratio": first["amplitude_ratio"],
+                             "first_pass_phase_error_deg": first["phase_error_deg"]})
+    return 0 if second["pass"] else 1
+
+
+def write_record(path: Path, t, eta, title: str) -> Path:
+    """Write an elevation record (time, elevation) as CSV with a comment line; its path."""
+    path.write_text(f"# {title}\n" "time,elevation\n"
+                    + "".join(f"{a!r},{b!r}\n" for a, b in zip(np.asarray(t).tolist(),
+                                                               np.asarray(eta).tolist())))
+    return path
+
+
+def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) -> dict:
+    """Run the flume driven by ``record``, judge the gauge at x_c against the target."""
     ramp = 2.0 * PERIODS.max()
     t0, t1, _ = clean_window(PERIODS, DEPTH, X_COUPLING, 1.0, ramp, duration=2.6)
     scene = coupling_flume(record.resolve(), PERIODS, X_COUPLING, t1, args.dx, depth=DEPTH,
@@ -90,7 +131,7 @@ def main(argv=None) -> int:
             "target_phase_rad,measured_phase_rad,phase_error_deg"]
     for T, a, ph, zz, r, e in zip(PERIODS, amplitudes, PHASES, z, ratio, phase_error):
         rows.append(f"{T:.6g},{a:.6g},{abs(zz):.6g},{r:.4f},{ph:.4f},{np.angle(zz):.4f},{e:.2f}")
-        print(f"T = {T:.4f} s: amplitude {abs(zz) * 1e3:.2f} mm vs {a * 1e3:.1f} mm "
+        print(f"{label.strip()} T = {T:.4f} s: amplitude {abs(zz) * 1e3:.2f} mm vs {a * 1e3:.1f} mm "
               f"(ratio {r:.3f}), phase error {e:+.1f} deg")
     print(f"rms of (measured - target) in the window: {rms * 1e3:.2f} mm; "
           f"{'PASS' if ok else 'FAIL'} (10 %, 15 deg); wall {wall:.0f} s, "
@@ -107,7 +148,7 @@ def main(argv=None) -> int:
     for T, r, e in zip(PERIODS, gauge_ratio, gauge_phase):
         print(f"paddle gauge ({ds.attrs['paddle_gauge_distance_m']:.3g} m in front of the face), "
               f"T = {T:.4f} s: measured / reference {r:.3f}, phase {e:+.1f} deg")
-    summary = {"dx_m": args.dx, "absorption": not args.no_absorption, "flume_length_m": length, "x_coupling_m": X_COUPLING,
+    summary = {"record": record.name, "dx_m": args.dx, "absorption": not args.no_absorption, "flume_length_m": length, "x_coupling_m": X_COUPLING,
                "window_s": [t0, t1], "reflection_back_s": t_refl,
                "n_fluid": int(job.solver.n), "steps": result.steps, "wall_seconds": wall,
                "periods_s": PERIODS.tolist(), "amplitudes_m": amplitudes.tolist(),
@@ -116,7 +157,7 @@ def main(argv=None) -> int:
                "paddle_gauge_ratio": gauge_ratio.tolist(),
                "paddle_gauge_phase_deg": gauge_phase.tolist(),
                "tolerances": {"amplitude": AMPLITUDE_TOLERANCE,
-                              "phase_deg": PHASE_TOLERANCE_DEG}}
+                              "phase_deg": PHASE_TOLERANCE_DEG}, **(extra or {})}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
     style.apply()
@@ -136,12 +177,12 @@ def main(argv=None) -> int:
             label="target at x_c")
     ax.plot(t, 1e3 * eta, color=style.OURS, label=f"SPH gauge at x_c (dx = {args.dx:g} m)")
     ax.set_ylabel("elevation (mm)")
-    ax.set_title(f"Coupling, bichromatic target at x_c = {X_COUPLING:g} m: amplitude ratios "
+    ax.set_title(f"Coupling{label}, bichromatic target at x_c = {X_COUPLING:g} m: amplitude ratios "
                  f"{ratio[0]:.2f}, {ratio[1]:.2f}; phase errors {phase_error[0]:+.0f}, "
                  f"{phase_error[1]:+.0f} deg")
     ax.legend(loc="lower left")
     style.save(fig, out / "coupling")
-    return 0 if ok else 1
+    return summary
 
 
 if __name__ == "__main__":

@@ -5,9 +5,11 @@
     sphflume scene flat --depth 0.326 --H 0.06 --T 1.3 --dx 0.01 -o flume.yaml
     sphflume scene tank --width 1 --depth 0.5 --dx 0.02 -o tank.yaml
     sphflume scene check scene.yaml
+    sphflume scene calibrate coupled.yaml run1/forces.nc --gauge g0 --window 4.2 6.8 -o cal.yaml
 """
 from __future__ import annotations
 
+import math
 import sys
 
 
@@ -55,6 +57,26 @@ def register(sub) -> None:
     t.add_argument("--end-time", type=float, default=1.0, help="simulated time, s")
     t.add_argument("-o", "--output", required=True, help="scene YAML to write")
     t.set_defaults(func=_tank)
+
+    k = scene_sub.add_parser(
+        "calibrate", help="correct a coupled scene's components from a run's gauge at x_c",
+        description="One calibration pass of a scene driven by an elevation series "
+        "(paddle.wave.type: series): the components its run delivered at the coupling "
+        "section (a gauge there, over a window) are compared with the target and the drive "
+        "is corrected per component, Z_next = Z_driven Z_target / Z_measured "
+        "(sphflume.waves.coupling.calibrated_drive). Writes the scene with the new "
+        "paddle.wave.components; run it from the start.")
+    k.add_argument("scene", help="the scene YAML that was run")
+    k.add_argument("forces", help="its forces.nc")
+    k.add_argument("--gauge", required=True, help="name of the gauge at the coupling section")
+    k.add_argument("--window", type=float, nargs=2, required=True, metavar=("T0", "T1"),
+                   help="analysis window, s: after every component has reached the gauge, "
+                   "before reflections come back")
+    k.add_argument("--target", default=None,
+                   help="scene whose components are the target (default: the scene itself, "
+                   "i.e. the first pass; give the original scene for a second pass)")
+    k.add_argument("-o", "--output", required=True, help="calibrated scene YAML to write")
+    k.set_defaults(func=_calibrate)
 
     c = scene_sub.add_parser("check", help="validate a scene file and print a summary")
     c.add_argument("scene", help="scene YAML")
@@ -147,6 +169,75 @@ def _tank(args) -> int:
     scene = _build("sphflume scene tank", still_tank, args.width, args.depth, args.dx,
                    end_time=args.end_time)
     return 2 if scene is None else _write(scene, args.output)
+
+
+def _calibrate(args) -> int:
+    import dataclasses
+
+    import numpy as np
+
+    from sphflume.commands import input_error
+    from sphflume.scene import SceneError, load_scene
+    from sphflume.scene.model import WaveComponents
+    from sphflume.waves.coupling import calibrated_drive, read_elevation_series
+
+    prog = "sphflume scene calibrate"
+    try:
+        scene = load_scene(args.scene, warn=False)
+        target_scene = scene if args.target is None else load_scene(args.target, warn=False)
+    except SceneError as exc:
+        return input_error(prog, exc)
+    components = []
+    for path, sc in ((args.scene, scene), (args.target or args.scene, target_scene)):
+        wave = None if sc.paddle is None else sc.paddle.wave
+        if wave is None or wave.type != "series":
+            return input_error(prog, f"{path}: paddle.wave.type must be 'series' (a coupled "
+                                     f"scene), got "
+                                     f"{'no paddle' if wave is None else repr(wave.type)}")
+        components.append(wave.components)
+    driven, target = components
+    if not np.allclose(driven.frequency, target.frequency, rtol=1e-9, atol=0.0) or \
+            len(driven.frequency) != len(target.frequency):
+        return input_error(prog, f"{args.target}: paddle.wave.components.frequency differs "
+                                 f"from {args.scene}'s (the target must have the driven "
+                                 f"frequencies)")
+    gauges = [g.name for g in scene.gauges]
+    if args.gauge not in gauges:
+        return input_error(prog, f"--gauge: {args.gauge!r} is not a gauge of {args.scene} "
+                                 f"(has: {', '.join(gauges) or 'none'})")
+    t0, t1 = args.window
+    if not t1 > t0:
+        return input_error(prog, f"--window: end {t1:g} s is not after start {t0:g} s")
+    freq = np.array(driven.frequency)
+    try:
+        time, eta = read_elevation_series(args.forces, "gauge_elevation", args.gauge)
+        step = float(np.median(np.diff(time))) if time.size > 1 else 0.0
+        if time.size and (t0 < time[0] or t1 > time[-1] + 1.5 * step):
+            raise ValueError(f"--window {t0:g}-{t1:g} s is outside the record "
+                             f"({time[0]:g}-{time[-1]:g} s)")
+        z_next = calibrated_drive(
+            freq, np.array(driven.amplitude) * np.exp(1j * np.array(driven.phase)),
+            np.array(target.amplitude) * np.exp(1j * np.array(target.phase)), time, eta,
+            (t0, t1))
+    except (OSError, ValueError) as exc:
+        return input_error(prog, f"{args.forces}: {exc}")
+    new = WaveComponents(frequency=tuple(map(float, freq)),
+                         amplitude=tuple(map(float, np.abs(z_next))),
+                         phase=tuple(map(float, np.angle(z_next))))
+    wave = dataclasses.replace(scene.paddle.wave, components=new)
+    calibrated = dataclasses.replace(scene, paddle=dataclasses.replace(scene.paddle, wave=wave))
+    order = np.argsort(target.amplitude)[::-1][:5]
+    for k in order:
+        gain = new.amplitude[k] / target.amplitude[k]
+        shift = math.degrees((new.phase[k] - target.phase[k] + math.pi) % (2 * math.pi) - math.pi)
+        print(f"{prog}: {freq[k]:.4g} Hz: drive {new.amplitude[k] * 1e3:.2f} mm for a target of "
+              f"{target.amplitude[k] * 1e3:.2f} mm ({gain:.3f}x), phase {shift:+.1f} deg")
+    code = _write(calibrated, args.output)
+    try:
+        load_scene(args.output, warn=False)  # the larger drive must still fit the flume
+    except SceneError as exc:
+        return input_error(prog, exc)
+    return code
 
 
 def _check(args) -> int:

@@ -4,7 +4,8 @@
   coupling section (``validation/coupling_bichromatic.py``).
 - :func:`harmonic_flume`: a flat flume with a regular wave and many gauges, first or second
   order generation (``validation/second_order_harmonics.py``).
-- :func:`harmonic_amplitudes`: complex amplitudes of given frequencies in gauge records.
+- :func:`harmonic_amplitudes` (from :mod:`sphflume.waves.coupling`): complex amplitudes of
+  given frequencies in gauge records.
 - :func:`bound_and_free`: split the second harmonic along the flume into the part bound to
   the primary wave (wavenumber 2k) and the free part (wavenumber k_2 of 2 omega).
 - :func:`wavelength_band`: the gauges 1-2 wavelengths from the paddle (issue #4's band).
@@ -23,28 +24,13 @@ import time
 import numpy as np
 
 from sphflume.scene.breakwater import flat_flume
+from sphflume.waves.coupling import harmonic_amplitudes
 from sphflume.waves.dispersion import wavenumber
 from sphflume.waves.linear import group_velocity
 from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS
 
 __all__ = ["run_flume", "harmonic_amplitudes", "bound_and_free", "modulation", "clean_window",
            "wavelength_band", "coupling_flume", "harmonic_flume", "second_harmonic_wavenumbers"]
-
-
-def harmonic_amplitudes(t, eta, frequencies) -> np.ndarray:
-    """Complex amplitudes Z (n_gauges, n_freq) (m) of ``frequencies`` (Hz) in the records.
-
-    Least-squares fit of eta = c + sum (A cos(omega t) + B sin(omega t)) over the samples,
-    Z = A - i B (eta = c + Re{Z exp(i omega t)}); ``eta`` is (n_gauges, n_t) or (n_t,).
-    """
-    t = np.asarray(t, dtype=float)
-    eta = np.atleast_2d(np.asarray(eta, dtype=float))
-    omega = 2.0 * np.pi * np.asarray(frequencies, dtype=float).ravel()
-    columns = [np.ones_like(t)]
-    for w in omega:
-        columns += [np.cos(w * t), np.sin(w * t)]
-    coef, *_ = np.linalg.lstsq(np.column_stack(columns), eta.T, rcond=None)
-    return (coef[1::2] - 1j * coef[2::2]).T
 
 
 def bound_and_free(x, z2, k_bound: float, k_free: float) -> tuple[complex, complex]:

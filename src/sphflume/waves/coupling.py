@@ -42,7 +42,7 @@ References
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -53,7 +53,7 @@ from sphflume.waves.linear import piston_transfer_kh
 __all__ = [
     "Decomposition", "read_elevation_series", "uniform_series", "periodogram",
     "significant_components", "decompose", "paddle_phase", "piston_displacement_amplitude",
-    "DEFAULT_ENERGY_FRACTION",
+    "harmonic_amplitudes", "calibrated_drive", "calibrate_components", "DEFAULT_ENERGY_FRACTION",
 ]
 
 #: default share of the band's energy kept by :func:`significant_components`
@@ -236,3 +236,72 @@ def piston_displacement_amplitude(amplitude, frequency, depth: float, g: float =
     period = 1.0 / np.asarray(frequency, dtype=float)
     kh = np.asarray(wavenumber(period, depth, g)) * depth
     return np.asarray(amplitude, dtype=float) / np.asarray(piston_transfer_kh(kh))
+
+
+def harmonic_amplitudes(t, eta, frequencies) -> np.ndarray:
+    """Complex amplitudes Z (n_gauges, n_freq) (m) of ``frequencies`` (Hz) in the records.
+
+    Least-squares fit of eta = c + sum (A cos(omega t) + B sin(omega t)) over the samples,
+    Z = A - i B (eta = c + Re{Z exp(i omega t)}); ``eta`` is (n_gauges, n_t) or (n_t,).
+    """
+    t = np.asarray(t, dtype=float)
+    eta = np.atleast_2d(np.asarray(eta, dtype=float))
+    omega = 2.0 * np.pi * np.asarray(frequencies, dtype=float).ravel()
+    columns = [np.ones_like(t)]
+    for w in omega:
+        columns += [np.cos(w * t), np.sin(w * t)]
+    coef, *_ = np.linalg.lstsq(np.column_stack(columns), eta.T, rcond=None)
+    return (coef[1::2] - 1j * coef[2::2]).T
+
+
+def calibrated_drive(frequency, driven, target, time, measured,
+                     window: tuple[float, float] | None = None) -> np.ndarray:
+    """Complex drive amplitudes Z_d Z_t / Z_m (m) that make the flume give ``target`` at x_c.
+
+    A calibration pass, as a laboratory calibrates its wavemaker: a run driven by the complex
+    component amplitudes ``driven`` (Z_d = a exp(i phase), at ``frequency`` Hz) gave at the
+    coupling section the amplitudes Z_m, the least-squares fit of the gauge record
+    ``measured`` at ``time`` over ``window`` (s) at those frequencies
+    (:func:`harmonic_amplitudes`), where ``target`` (Z_t) was asked for. Treating the flume as
+    linear per component, the next run is driven by Z_d Z_t / Z_m: what the flume does to each
+    component between the paddle and x_c (numerical damping, a phase lag, the transfer
+    function's error) is divided out.
+    """
+    frequency = np.asarray(frequency, dtype=float)
+    driven = np.asarray(driven, dtype=complex)
+    target = np.asarray(target, dtype=complex)
+    if not frequency.shape == driven.shape == target.shape:
+        raise ValueError(f"frequency, driven and target amplitudes must have the same shape, "
+                         f"got {frequency.shape}, {driven.shape} and {target.shape}")
+    time = np.asarray(time, dtype=float)
+    measured = np.asarray(measured, dtype=float)
+    if window is not None:
+        inside = (time >= window[0]) & (time < window[1])
+        time, measured = time[inside], measured[inside]
+    if time.size < 2 * frequency.size + 1:
+        raise ValueError(f"{time.size} samples in the window cannot fit {frequency.size} "
+                         f"components (need at least {2 * frequency.size + 1})")
+    z_measured = harmonic_amplitudes(time, measured, frequency)[0]
+    weakest = np.abs(z_measured) / np.maximum(np.abs(driven), 1e-300)
+    if np.any(weakest < 1e-3):
+        k = int(np.argmin(weakest))
+        raise ValueError(f"the component at {frequency[k]:.4g} Hz is absent from the measured "
+                         f"record ({abs(z_measured[k]):.3g} m against {abs(driven[k]):.3g} m "
+                         f"driven): is the window after its arrival at the gauge?")
+    return driven * target / z_measured
+
+
+def calibrate_components(driven: Decomposition, time, measured, target: Decomposition | None = None,
+                         window: tuple[float, float] | None = None) -> Decomposition:
+    """``driven`` with the amplitudes and phases of :func:`calibrated_drive` (a calibration
+    pass): the components that make the flume reproduce ``target`` (default ``driven``, i.e.
+    after the first run) at x_c, from the gauge record ``measured`` of a run driven by
+    ``driven``. The target's components must be the driven ones (same frequencies)."""
+    target = driven if target is None else target
+    if (target.frequency.shape != driven.frequency.shape
+            or not np.allclose(target.frequency, driven.frequency, rtol=1e-9, atol=0.0)):
+        raise ValueError("target and driven components must have the same frequencies")
+    z_next = calibrated_drive(driven.frequency, driven.amplitude * np.exp(1j * driven.phase),
+                              target.amplitude * np.exp(1j * target.phase), time, measured,
+                              window)
+    return replace(driven, amplitude=np.abs(z_next), phase=np.angle(z_next))
