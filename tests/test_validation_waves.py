@@ -67,3 +67,25 @@ def test_wavelength_band_takes_the_gauges_one_to_two_wavelengths_out():
     assert band.sum() == 20
     # the ends count: a gauge exactly at 1 L and 2 L is inside
     assert wavelength_band([L, 2 * L, 0.99 * L, 2.01 * L], L).tolist() == [True, True, False, False]
+
+
+def test_beat_modulation_of_the_fit_resists_gauge_scatter():
+    from sphflume.validation.waves import beat_modulation
+
+    k_b, k_f = second_harmonic_wavenumbers(T, D)
+    bound, free = 0.013 * np.exp(0.4j), 0.0005 * np.exp(-1.0j)
+    # over a whole beat the measured swing and the fitted one agree
+    x_long = np.linspace(0.0, 2 * np.pi / (k_f - k_b), 400)
+    amp = np.abs(bound * np.exp(-1j * k_b * x_long) + free * np.exp(-1j * k_f * x_long))
+    assert beat_modulation(bound, free) == pytest.approx(modulation(amp), rel=0.01)
+    assert beat_modulation(free, bound) == beat_modulation(bound, free)
+    assert beat_modulation(0.0, 0.0) == 0.0
+    # on the 16 gauges, +-1 mm of scatter triples the measured swing; the fit keeps its free
+    # wave within 0.5 mm, so its beat stays near the true 0.077
+    x = np.linspace(0.5, 2.0, 16)
+    rng = np.random.default_rng(3)
+    z2 = (bound * np.exp(-1j * k_b * x) + free * np.exp(-1j * k_f * x)
+          + 0.001 * np.exp(2j * np.pi * rng.random(x.size)))
+    b, f = bound_and_free(x, z2, k_b, k_f)
+    assert modulation(np.abs(z2)) > 2.0 * beat_modulation(bound, free)
+    assert abs(beat_modulation(b, f) - beat_modulation(bound, free)) < 0.08

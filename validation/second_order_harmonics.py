@@ -9,8 +9,11 @@ Madsen's correction removes the free harmonic. Two runs (order 1, order 2) of th
 analysed at omega and 2 omega over two periods after the free harmonic (group velocity
 0.52 m/s) has reached the farthest gauge and before the end-wall reflection is back. Reported:
 the modulation (max - min)/mean of |Z_2| over the gauges, and the bound and free amplitudes
-fitted to Z_2(x) (least squares, both waves travelling +x). Acceptance: the modulation with
-order 2 is at most half that with order 1.
+fitted to Z_2(x) (least squares, both waves travelling +x), and that fit's modulation over a
+whole beat, 2 |F| / |B| (``beat_modulation``). Acceptance: the modulation with order 2 is at
+most half that with order 1; judged on the measured max - min (the exit code) and on the
+fitted beat (``fitted_modulation_ratio``), which gauge scatter of +-1 mm and the harmonic's
+decay along the flume do not inflate.
 
 Usage: python validation/second_order_harmonics.py [--dx 0.03] [--threads N]
                                                      [--out validation/out/second_order]
@@ -29,8 +32,8 @@ import xarray as xr
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import (bound_and_free, clean_window, harmonic_amplitudes,
-                                       harmonic_flume, modulation,
+from sphflume.validation.waves import (beat_modulation, bound_and_free, clean_window,
+                                       harmonic_amplitudes, harmonic_flume, modulation,
                                        run_flume, second_harmonic_wavenumbers)
 from sphflume.waves.linear import group_velocity, piston_transfer_kh
 from sphflume.waves.second_order import (madsen_second_order_amplitude,
@@ -86,9 +89,11 @@ def main(argv=None) -> int:
                                 [1 / PERIOD, 2 / PERIOD])
         bound, free = bound_and_free(GAUGES, z[:, 1], k_b, k_f)
         m = modulation(np.abs(z[:, 1]))
+        m_fit = beat_modulation(bound, free)
         rows[order] = z
         summary["runs"][order] = {
-            "modulation": m, "bound_amplitude_m": abs(bound), "free_amplitude_m": abs(free),
+            "modulation": m, "fitted_modulation": m_fit,
+            "bound_amplitude_m": abs(bound), "free_amplitude_m": abs(free),
             "first_harmonic_mean_m": float(np.abs(z[:, 0]).mean()),
             "second_harmonic_mean_m": float(np.abs(z[:, 1]).mean()),
             "wall_seconds": wall, "steps": result.steps,
@@ -96,16 +101,24 @@ def main(argv=None) -> int:
         print(f"order {order}: |Z1| mean {np.abs(z[:, 0]).mean() * 1e3:.2f} mm, |Z2| "
               f"{np.abs(z[:, 1]).min() * 1e3:.2f}-{np.abs(z[:, 1]).max() * 1e3:.2f} mm, "
               f"modulation {m:.3f}; fit: bound {abs(bound) * 1e3:.2f} mm, free "
-              f"{abs(free) * 1e3:.2f} mm; wall {wall:.0f} s", flush=True)
+              f"{abs(free) * 1e3:.2f} mm, beat modulation {m_fit:.3f}; wall {wall:.0f} s",
+              flush=True)
     ratio = summary["runs"][2]["modulation"] / summary["runs"][1]["modulation"]
     theory, a2, free_theory = theory_first_order(GAUGES)
+    fitted_ratio = (summary["runs"][2]["fitted_modulation"]
+                    / summary["runs"][1]["fitted_modulation"])
     summary.update(modulation_ratio=ratio, passed=bool(ratio <= 0.5),
+                   fitted_modulation_ratio=fitted_ratio,
+                   passed_fitted=bool(fitted_ratio <= 0.5),
                    theory={"bound_amplitude_m": a2, "free_amplitude_first_order_m": free_theory,
-                           "modulation_first_order": modulation(theory)})
+                           "modulation_first_order": modulation(theory),
+                           "fitted_modulation_first_order": beat_modulation(a2, free_theory)})
     print(f"modulation order 2 / order 1 = {ratio:.3f} ({'PASS' if ratio <= 0.5 else 'FAIL'}: "
           f"<= 0.5); theory: bound a2 = {a2 * 1e3:.2f} mm, free (order 1) "
           f"{free_theory * 1e3:.2f} mm, modulation {modulation(theory):.3f} (order 1), 0 "
           f"(order 2)")
+    print(f"fitted beat modulation order 2 / order 1 = {fitted_ratio:.3f} "
+          f"({'PASS' if fitted_ratio <= 0.5 else 'FAIL'}: <= 0.5)")
     lines = ["x_m,Z1_order1_m,Z2_order1_m,Z1_order2_m,Z2_order2_m,Z2_theory_order1_m"]
     for i, x in enumerate(GAUGES):
         lines.append(f"{x:.3f},{abs(rows[1][i, 0]):.6g},{abs(rows[1][i, 1]):.6g},"

@@ -6,6 +6,7 @@
   order generation (``validation/second_order_harmonics.py``).
 - :func:`harmonic_amplitudes` (from :mod:`sphflume.waves.coupling`): complex amplitudes of
   given frequencies in gauge records.
+- :func:`beat_modulation`: the modulation of that two-wave fit over a whole beat.
 - :func:`bound_and_free`: split the second harmonic along the flume into the part bound to
   the primary wave (wavenumber 2k) and the free part (wavenumber k_2 of 2 omega).
 - :func:`wavelength_band`: the gauges 1-2 wavelengths from the paddle (issue #4's band).
@@ -29,7 +30,7 @@ from sphflume.waves.dispersion import wavenumber
 from sphflume.waves.linear import group_velocity
 from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS
 
-__all__ = ["run_flume", "harmonic_amplitudes", "bound_and_free", "modulation", "clean_window",
+__all__ = ["run_flume", "harmonic_amplitudes", "bound_and_free", "beat_modulation", "modulation", "clean_window",
            "wavelength_band", "coupling_flume", "harmonic_flume", "second_harmonic_wavenumbers"]
 
 
@@ -41,6 +42,19 @@ def bound_and_free(x, z2, k_bound: float, k_free: float) -> tuple[complex, compl
     design = np.column_stack([np.exp(-1j * k_bound * x), np.exp(-1j * k_free * x)])
     (bound, free), *_ = np.linalg.lstsq(design, np.asarray(z2, dtype=complex), rcond=None)
     return complex(bound), complex(free)
+
+
+def beat_modulation(bound, free) -> float:
+    """Modulation of |B exp(-i k_b x) + F exp(-i k_f x)| over a whole beat (dimensionless).
+
+    The fitted two-wave model of the second harmonic (:func:`bound_and_free`) swings between
+    |B| + |F| and ||B| - |F||; as (max - min) over the larger amplitude: 2 min(|B|, |F|) /
+    max(|B|, |F|) (2 |F| / |B| when the free wave is the smaller). Unlike :func:`modulation`
+    of the measured amplitudes it is not raised by gauge scatter, and the harmonic's slow
+    decay along the flume goes into the fit's residual rather than into the swing.
+    """
+    b, f = abs(bound), abs(free)
+    return float(2.0 * min(b, f) / max(b, f)) if max(b, f) > 0.0 else 0.0
 
 
 def modulation(amplitude) -> float:
