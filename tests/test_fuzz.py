@@ -151,6 +151,7 @@ FREE_VALUES = {  # fields whose every schema-valid value is also consistent with
     ("physics", "viscosity"): st.floats(0, 1e-2),
     ("physics", "artificial_alpha"): st.floats(0, 1),
     ("physics", "density_diffusion"): st.floats(0, 1),
+    ("physics", "particle_shifting"): st.floats(0, 1),
     ("physics", "kernel_correction"): st.booleans(),
     ("physics", "wall_model"): st.sampled_from(["consistent", "monaghan_kos"]),
     ("physics", "settle_time"): st.floats(0, 5),

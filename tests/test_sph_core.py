@@ -146,7 +146,8 @@ def test_still_tank_is_at_rest(settled_tank):
     "a uniform offset with the right gradient), 124-237 Pa low in the bottom two rows (they "
     "sit at the edge of the dx/2 barrier, which carries part of their weight) and 0 to +116 "
     "Pa high over the top 3 cm (the gradient there is 34-77 % of rho0 g): the shape, not the "
-    "offset, fails now"))
+    "offset, fails now. The column compacts: zero-pressure level 0.392 m for 0.40 m of water; "
+    "with particle shifting (test below) 0.401 m and 2.7 %"))
 def test_still_tank_pressure_is_hydrostatic(settled_tank):
     solver, _ = settled_tank
     metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
@@ -155,6 +156,46 @@ def test_still_tank_pressure_is_hydrostatic(settled_tank):
     # the SPH free surface sits near the top particle row of the initial lattice
     assert metrics.surface_level == pytest.approx(0.4 - 0.01, abs=0.005)
     assert abs(metrics.zero_pressure_level - metrics.surface_level) < 0.5 * 0.02
+
+
+def test_particle_shifting_moves_only_interior_particles_down_the_concentration_gradient():
+    from sphflume.sph.equations import shift_particles
+
+    x, z = np.zeros(5), np.zeros(5)
+    gamma_x = np.array([0.0, 2.0, 2.0, 30.0, 500.0])   # 1/m
+    gamma_z = np.array([0.0, -1.0, -1.0, 0.0, 0.0])
+    near_wall = np.array([0, 0, 1, 0, 0], dtype=np.uint8)  # particle 2 is near a wall
+    d_h2, surface_ref, cap = 1e-5, 200.0, 2.5e-4      # particle 4: |grad C| > 0.2 surface_ref
+    shift_particles(5, x, z, gamma_x, gamma_z, near_wall, d_h2, surface_ref, cap)
+    assert x[0] == 0.0 and z[0] == 0.0                 # uniform concentration: stays
+    assert (x[1], z[1]) == pytest.approx((-2e-5, 1e-5), rel=1e-12)  # -D h^2 grad C
+    assert x[2] == 0.0 and x[4] == 0.0                  # wall and free surface: not shifted
+    assert x[3] == pytest.approx(-2.5e-4, rel=1e-12)    # 3e-4 capped at 2.5e-4
+
+
+def test_particle_shifting_keeps_the_still_tank_from_compacting():
+    # without shifting the column compacts (zero-pressure level 0.392 m for 0.40 m of water,
+    # pressure 6.5 % off: the xfail above); shifting the interior keeps its spacing. Measured
+    # (max pressure error / largest speed at 2.5 s): D = 0.05: 3.1 % / 0.010 m/s, D = 0.1:
+    # 2.7 % / 0.054, D = 0.2: 2.7 % / 0.021 (the speed is one particle's, noisy)
+    solver = tanks.still_tank(width=1.0, depth=0.4, dx=0.02, particle_shifting=0.2)
+    mass0 = np.sort(solver.mass)
+    solver.settle(0.5, damping_time=0.05)
+    solver.run(2.0)
+    metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
+    print(f"still tank, shifting 0.2: max relative pressure error "
+          f"{metrics.max_pressure_error:.3f}, zero-pressure level "
+          f"{metrics.zero_pressure_level:.4f} m, max speed {metrics.max_speed:.4f} m/s")
+    assert metrics.max_pressure_error < 0.03
+    assert metrics.max_speed < 0.02 * metrics.reference_speed
+    assert metrics.zero_pressure_level == pytest.approx(0.40, abs=0.002)
+    assert metrics.escaped == 0 and metrics.crossed_walls == 0
+    assert np.array_equal(np.sort(solver.mass), mass0)  # shifting moves, never re-weighs
+
+
+def test_particle_shifting_must_not_be_negative():
+    with pytest.raises(ValueError, match="particle_shifting must be >= 0"):
+        tanks.still_tank(width=0.4, depth=0.2, dx=0.02, particle_shifting=-0.1)
 
 
 def test_still_tank_pressure_guard(settled_tank):

@@ -75,6 +75,7 @@ class Physics:
     viscosity: float = 1.0e-6
     artificial_alpha: float = 0.02
     density_diffusion: float = 0.1
+    particle_shifting: float = 0.0
     kernel_correction: bool = True
     kernel_correction_at_surface: bool = False
     wall_model: str = "consistent"

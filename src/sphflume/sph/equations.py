@@ -356,6 +356,7 @@ def fluid_wall_forces(
     cell_size, h, laminar_viscosity, wall_mass, rest_density, ref_sound_speed, beta, gravity,
     z_surface, still_water_depth, barrier_range, ghost_table, end_table, correct_pressure,
     surface_ref, ax, az, pax, paz, m_xx, m_xz, m_zz, gamma_x, gamma_z, drho_dt,
+    near_wall,
 ):
     """Wall terms for the n active fluid particles, then the final accelerations ax, az.
 
@@ -408,7 +409,8 @@ def fluid_wall_forces(
     s = min(|gamma_a - Lambda_a| / surface_ref, 1), gamma_a = sum_b V_b grad_a W_ab from
     fluid_fluid_rates and Lambda_a = sum_j lam_j n_j the ghost weights of terms 2 and 2b: the
     part of the kernel truncation that the walls do not explain (the free surface); see the
-    module docstring.
+    module docstring. near_wall[a] = 1 where a wall particle (any, the fans of convex corners
+    included) is within 2h, else 0 (for the particle shifting).
     """
     support2 = 4.0 * h * h
     eta2 = 0.01 * h * h
@@ -433,6 +435,7 @@ def fluid_wall_forces(
         s_drho = 0.0
         s_lx = 0.0
         s_lz = 0.0
+        near = 0
         for jz in range(max(cz - 1, 0), min(cz + 2, nz)):
             start, end = row_span(w_cell_start, jz * nx, cx, nx)
             for k in range(start, end):
@@ -442,6 +445,7 @@ def fluid_wall_forces(
                 r2 = rx * rx + rz * rz
                 if r2 >= support2:
                     continue
+                near = 1
                 vx = ua - wu[j]
                 vz = wa - ww[j]
                 nxj = wnx[j]
@@ -522,6 +526,44 @@ def fluid_wall_forces(
         ax[a] += s_ax + s_px
         az[a] += s_az + s_pz - gravity
         drho_dt[a] += s_drho
+        near_wall[a] = near
+
+
+@njit(cache=True, parallel=True)
+def shift_particles(n, x, z, gamma_x, gamma_z, near_wall, coefficient_h2, surface_ref,
+                    max_shift):
+    """Particle shifting in the interior of the fluid (after Lind et al. 2012).
+
+    dr_a = -D h^2 grad C_a, with C the kernel sum (particle concentration) and its gradient
+    grad C_a = gamma_a = sum_b V_b grad_a W_ab of fluid_fluid_rates; ``coefficient_h2`` = D h^2
+    (m^2; D per step, dimensionless), each shift capped at ``max_shift`` (m). Applied only away
+    from walls (``near_wall`` = 0: no wall particle within 2h, fluid_wall_forces; near a wall
+    the kernel sum is truncated and a convex corner's fan has no ghost term to tell that from
+    the fluid's own gradient, so a shift there pushed particles into the corner and out under
+    the paddle) and from the free surface (|grad C_a| <=
+    0.2 ``surface_ref``, a fifth of the truncation by a wall at dx/2): there the shift would
+    carry particles off the surface or against the barrier, which Lind et al. treat with a
+    normal-free shift that was unstable here. Moves particles towards lower concentration,
+    so the fluid keeps the particle spacing its volumes m/rho say instead of compacting;
+    densities and velocities are carried unchanged (shifts are a small fraction of h).
+    """
+    limit = 0.2 * surface_ref
+    for a in prange(n):
+        if near_wall[a] != 0:
+            continue
+        gx = gamma_x[a]
+        gz = gamma_z[a]
+        mag = math.sqrt(gx * gx + gz * gz)
+        if mag > limit:
+            continue
+        dx_ = -coefficient_h2 * gx
+        dz_ = -coefficient_h2 * gz
+        d = coefficient_h2 * mag
+        if d > max_shift:
+            dx_ *= max_shift / d
+            dz_ *= max_shift / d
+        x[a] += dx_
+        z[a] += dz_
 
 
 @njit(cache=True, parallel=True)

@@ -32,6 +32,10 @@ class SimulationError(RuntimeError):
         self.diagnostic = diagnostic or {}
 
 
+#: largest particle shift per step, in h (equations.shift_particles)
+SHIFT_MAX_H = 0.01
+
+
 @dataclass(frozen=True)
 class SolverParams:
     """Numerical model parameters (SI units); defaults are the paper's / SPHysics 2D's."""
@@ -56,6 +60,8 @@ class SolverParams:
     #: wall terms, which tell the two apart; without them the correction applies everywhere)
     kernel_correction_at_surface: bool = False
     density_diffusion: float = 0.1      #: delta of delta-SPH (0: off, the paper's model)
+    #: interior particle shifting per step, dr = -D h^2 grad C (0: off; equations.shift_particles)
+    particle_shifting: float = 0.0
     wall_ghost_terms: bool = True       #: pressure-consistent walls (equations.fluid_wall_forces)
     wall_corner_terms: bool = False     #: corner-aware ghost terms at convex corners (with ghosts)
     barrier_range_dx: float = 0.5       #: range of the repulsive barrier in dx (SPHysics: 2h/dx)
@@ -176,6 +182,9 @@ class Solver:
                    and not params.kernel_correction_at_surface)
         self._surface_ref = (wall_line_integral(0.5 * params.dx, h, self._ghost_table)
                              if blended else 0.0)
+        self._shift_surface_ref = wall_line_integral(0.5 * params.dx, h, self._ghost_table)
+        if params.particle_shifting < 0.0:
+            raise ValueError(f"particle_shifting must be >= 0, got {params.particle_shifting!r}")
         self._wall_ghost_weight = (walls.ghost_weight.astype(np.float64) if params.wall_ghost_terms
                                    else np.zeros(walls.size))
         corners = params.wall_ghost_terms and params.wall_corner_terms
@@ -200,6 +209,7 @@ class Solver:
         self.w_cell_start = np.zeros(g.n_cells + 1, dtype=np.int64)
         self._w_active = np.ones(walls.size, dtype=np.bool_)
         self._shepard_out = np.zeros(n)
+        self._near_wall = np.zeros(n, dtype=np.uint8)  # a wall particle within 2h
         self.escaped_total = 0
         self.observers: list[Callable[["Solver"], None]] = []
         self._dt_floor = params.dt_collapse_ratio * params.cfl * h / params.ref_sound_speed
@@ -314,7 +324,7 @@ class Solver:
             prm.still_water_depth, prm.barrier_range_dx * prm.dx, self._ghost_table,
             self._end_table, prm.kernel_correction, self._surface_ref, self.ax, self.az,
             self.pax, self.paz, self.m_xx, self.m_xz, self.m_zz, self.gamma_x, self.gamma_z,
-            self.drho_dt)
+            self.drho_dt, self._near_wall)
         if prm.sps:
             delta2 = prm.dx * prm.dx
             equations.sps_stress(n, self.rho, self.dudx, self.dudz, self.dwdx, self.dwdz,
@@ -369,6 +379,12 @@ class Solver:
         integrator.advance(n, dt, y0["x"], y0["z"], y0["u"], y0["w"], y0["rho"],
                            adv_u, adv_w, self.ax, self.az, self.drho_dt,
                            self.x, self.z, self.u, self.w, self.rho)
+        if prm.particle_shifting > 0.0:
+            # the kernel-sum gradients of the corrector stage (positions of t_n + dt/2)
+            h = self._h
+            equations.shift_particles(n, self.x, self.z, self.gamma_x, self.gamma_z,
+                                      self._near_wall, prm.particle_shifting * h * h,
+                                      self._shift_surface_ref, SHIFT_MAX_H * h)
         self.time += dt
         self.step_count += 1
         self._set_walls(self.time)
