@@ -393,12 +393,11 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
     if paddle_raw is not None:
         paddle = _resolve_paddle(paddle_raw, walls, water_level, domain, numerics, errors, notes,
                                  Path(base_dir) if base_dir is not None else Path.cwd())
-    if (physics.particle_shifting > 0 and paddle is not None and paddle.wave.absorption):
-        notes.append(f"physics.particle_shifting: {physics.particle_shifting:g} with the paddle's "
-                     f"active absorption: measured in still water only; in the breakwater "
-                     f"(dx = 0.02 m, H = 0.08 m, D = 0.05) the level it restores drove the "
-                     f"absorbing paddle 0.21 m back within 10 s and the run stopped "
-                     f"(docs/scene.md)")
+    if physics.particle_shifting > 0 and paddle is not None:
+        notes.append(f"physics.particle_shifting: {physics.particle_shifting:g} with a paddle: "
+                     f"measured in still water only; under waves in the breakwater (dx = 0.02 "
+                     f"m, H = 0.08 m, D = 0.05) the fluid kept expanding (mean level +39 mm in "
+                     f"10 s) and the run stopped (docs/scene.md)")
 
     # with a refinement, probes and panels are laid out for (and checked against) the fine dx
     measured = numerics if refinement is None else _replace(
