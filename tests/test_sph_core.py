@@ -165,8 +165,8 @@ def test_particle_shifting_moves_only_interior_particles_down_the_concentration_
     gamma_x = np.array([0.0, 2.0, 2.0, 30.0, 500.0])   # 1/m
     gamma_z = np.array([0.0, -1.0, -1.0, 0.0, 0.0])
     near_wall = np.array([0, 0, 1, 0, 0], dtype=np.uint8)  # particle 2 is near a wall
-    d_h2, surface_ref, cap = 1e-5, 200.0, 2.5e-4      # particle 4: |grad C| > 0.2 surface_ref
-    shift_particles(5, x, z, gamma_x, gamma_z, near_wall, d_h2, surface_ref, cap)
+    d_h2, surface_limit, cap = 1e-5, 40.0, 2.5e-4     # particle 4: |grad C| > the limit
+    shift_particles(5, x, z, gamma_x, gamma_z, near_wall, d_h2, surface_limit, cap)
     assert x[0] == 0.0 and z[0] == 0.0                 # uniform concentration: stays
     assert (x[1], z[1]) == pytest.approx((-2e-5, 1e-5), rel=1e-12)  # -D h^2 grad C
     assert x[2] == 0.0 and x[4] == 0.0                  # wall and free surface: not shifted

@@ -530,7 +530,7 @@ def fluid_wall_forces(
 
 
 @njit(cache=True, parallel=True)
-def shift_particles(n, x, z, gamma_x, gamma_z, near_wall, coefficient_h2, surface_ref,
+def shift_particles(n, x, z, gamma_x, gamma_z, near_wall, coefficient_h2, surface_limit,
                     max_shift):
     """Particle shifting in the interior of the fluid (after Lind et al. 2012).
 
@@ -540,14 +540,13 @@ def shift_particles(n, x, z, gamma_x, gamma_z, near_wall, coefficient_h2, surfac
     from walls (``near_wall`` = 0: no wall particle within 2h, fluid_wall_forces; near a wall
     the kernel sum is truncated and a convex corner's fan has no ghost term to tell that from
     the fluid's own gradient, so a shift there pushed particles into the corner and out under
-    the paddle) and from the free surface (|grad C_a| <=
-    0.2 ``surface_ref``, a fifth of the truncation by a wall at dx/2): there the shift would
+    the paddle) and from the free surface (|grad C_a| <= ``surface_limit``, 1/m): there the shift would
     carry particles off the surface or against the barrier, which Lind et al. treat with a
     normal-free shift that was unstable here. Moves particles towards lower concentration,
     so the fluid keeps the particle spacing its volumes m/rho say instead of compacting;
     densities and velocities are carried unchanged (shifts are a small fraction of h).
     """
-    limit = 0.2 * surface_ref
+    limit = surface_limit
     for a in prange(n):
         if near_wall[a] != 0:
             continue

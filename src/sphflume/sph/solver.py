@@ -34,6 +34,9 @@ class SimulationError(RuntimeError):
 
 #: largest particle shift per step, in h (equations.shift_particles)
 SHIFT_MAX_H = 0.01
+#: particles with |grad C| above this fraction of Lambda(dx/2) (the kernel truncation by a
+#: free surface dx/2 away) are not shifted: the free-surface band
+SHIFT_SURFACE_FRACTION = 0.2
 
 
 @dataclass(frozen=True)
@@ -384,7 +387,8 @@ class Solver:
             h = self._h
             equations.shift_particles(n, self.x, self.z, self.gamma_x, self.gamma_z,
                                       self._near_wall, prm.particle_shifting * h * h,
-                                      self._shift_surface_ref, SHIFT_MAX_H * h)
+                                      SHIFT_SURFACE_FRACTION * self._shift_surface_ref,
+                                      SHIFT_MAX_H * h)
         self.time += dt
         self.step_count += 1
         self._set_walls(self.time)
