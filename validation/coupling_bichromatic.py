@@ -131,8 +131,9 @@ def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) 
             "target_phase_rad,measured_phase_rad,phase_error_deg"]
     for T, a, ph, zz, r, e in zip(PERIODS, amplitudes, PHASES, z, ratio, phase_error):
         rows.append(f"{T:.6g},{a:.6g},{abs(zz):.6g},{r:.4f},{ph:.4f},{np.angle(zz):.4f},{e:.2f}")
-        print(f"{label.strip()} T = {T:.4f} s: amplitude {abs(zz) * 1e3:.2f} mm vs {a * 1e3:.1f} mm "
-              f"(ratio {r:.3f}), phase error {e:+.1f} deg")
+        print(f"{label.strip() + ' ' if label else ''}T = {T:.4f} s: amplitude "
+              f"{abs(zz) * 1e3:.2f} mm vs {a * 1e3:.1f} mm (ratio {r:.3f}), phase error "
+              f"{e:+.1f} deg")
     print(f"rms of (measured - target) in the window: {rms * 1e3:.2f} mm; "
           f"{'PASS' if ok else 'FAIL'} (10 %, 15 deg); wall {wall:.0f} s, "
           f"{result.steps} steps")
@@ -148,7 +149,8 @@ def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) 
     for T, r, e in zip(PERIODS, gauge_ratio, gauge_phase):
         print(f"paddle gauge ({ds.attrs['paddle_gauge_distance_m']:.3g} m in front of the face), "
               f"T = {T:.4f} s: measured / reference {r:.3f}, phase {e:+.1f} deg")
-    summary = {"record": record.name, "dx_m": args.dx, "absorption": not args.no_absorption, "flume_length_m": length, "x_coupling_m": X_COUPLING,
+    summary = {"record": record.name, "dx_m": args.dx, "absorption": not args.no_absorption,
+               "flume_length_m": length, "x_coupling_m": X_COUPLING,
                "window_s": [t0, t1], "reflection_back_s": t_refl,
                "n_fluid": int(job.solver.n), "steps": result.steps, "wall_seconds": wall,
                "periods_s": PERIODS.tolist(), "amplitudes_m": amplitudes.tolist(),

@@ -536,15 +536,17 @@ def shift_particles(n, x, z, gamma_x, gamma_z, near_wall, coefficient_h2, surfac
 
     dr_a = -D h^2 grad C_a, with C the kernel sum (particle concentration) and its gradient
     grad C_a = gamma_a = sum_b V_b grad_a W_ab of fluid_fluid_rates; ``coefficient_h2`` = D h^2
-    (m^2; D per step, dimensionless), each shift capped at ``max_shift`` (m). Applied only away
-    from walls (``near_wall`` = 0: no wall particle within 2h, fluid_wall_forces; near a wall
-    the kernel sum is truncated and a convex corner's fan has no ghost term to tell that from
-    the fluid's own gradient, so a shift there pushed particles into the corner and out under
-    the paddle) and from the free surface (|grad C_a| <= ``surface_limit``, 1/m): there the shift would
-    carry particles off the surface or against the barrier, which Lind et al. treat with a
-    normal-free shift that was unstable here. Moves particles towards lower concentration,
-    so the fluid keeps the particle spacing its volumes m/rho say instead of compacting;
-    densities and velocities are carried unchanged (shifts are a small fraction of h).
+    (m^2; D per step, dimensionless), each shift capped at ``max_shift`` (m). Applied only
+    - away from walls (``near_wall`` = 0: no wall particle within 2h, fluid_wall_forces):
+      there the kernel sum is truncated, and a convex corner's fan has no ghost term to tell
+      that from the fluid's own gradient, so a shift pushed particles into the corner and out
+      under the paddle;
+    - away from the free surface (|grad C_a| <= ``surface_limit``, 1/m): there the shift
+      carries particles off the surface, which Lind et al. treat with a shift free of its
+      normal part, unstable here.
+    Moves particles towards lower concentration, so the fluid keeps the particle spacing its
+    volumes m/rho say instead of compacting; densities and velocities are carried unchanged
+    (shifts are a small fraction of h).
     """
     limit = surface_limit
     for a in prange(n):

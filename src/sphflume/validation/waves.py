@@ -30,8 +30,9 @@ from sphflume.waves.dispersion import wavenumber
 from sphflume.waves.linear import group_velocity
 from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS
 
-__all__ = ["run_flume", "harmonic_amplitudes", "bound_and_free", "beat_modulation", "modulation", "clean_window",
-           "wavelength_band", "coupling_flume", "harmonic_flume", "second_harmonic_wavenumbers"]
+__all__ = ["run_flume", "harmonic_amplitudes", "bound_and_free", "beat_modulation",
+           "modulation", "clean_window", "wavelength_band", "coupling_flume", "harmonic_flume",
+           "second_harmonic_wavenumbers"]
 
 
 def bound_and_free(x, z2, k_bound: float, k_free: float) -> tuple[complex, complex]:
