@@ -39,7 +39,7 @@ benchmark: $(STAMP)
 # wave-generation checks in a flat flume (minutes each; the regular wave at dx = H/5 with
 # gauges to 2 wavelengths took 52 min on one thread; numbers in validation/README.md)
 validate: $(STAMP)
-	$(BIN)/python validation/coupling_bichromatic.py --dx 0.025; a=$$?; \
+	$(BIN)/python validation/coupling_bichromatic.py --dx 0.025 --calibrate; a=$$?; \
 	$(BIN)/python validation/second_order_harmonics.py --dx 0.025; b=$$?; \
 	$(BIN)/python validation/regular_wave.py --dx 0.012 --gauges-to 4.1 --threads 2; c=$$?; \
 	$(BIN)/python validation/absorption.py --dx 0.03; d=$$?; \
