@@ -236,3 +236,11 @@ def test_scene_calibrate_command_writes_the_corrected_components(tmp_path, capsy
     assert "'nope' is not a gauge" in capsys.readouterr().err
     assert main(argv[:6] + ["--window", "6", "4"] + argv[9:]) == 2
     assert "not after start" in capsys.readouterr().err
+    # a target with other components (here one instead of two) is refused by name
+    mono = tmp_path / "mono.csv"
+    mono.write_text("time,elevation\n" + "".join(
+        f"{a!r},{float(0.03 * np.cos(2 * np.pi * a / 1.3))!r}\n" for a in t_rec.tolist()))
+    other = write_scene(coupling_flume(mono, PERIODS[:1], 1.0, 7.0, 0.05, depth=D, warn=False),
+                        tmp_path / "mono.yaml")
+    assert main(argv + ["--target", str(other)]) == 2
+    assert "frequency differs" in capsys.readouterr().err

@@ -178,8 +178,8 @@ def _calibrate(args) -> int:
 
     from sphflume.commands import input_error
     from sphflume.scene import SceneError, load_scene
-    from sphflume.scene.model import WaveComponents
-    from sphflume.waves.coupling import calibrated_drive, read_elevation_series
+    from sphflume.waves.coupling import (calibrate_components, read_elevation_series,
+                                         same_frequencies)
 
     prog = "sphflume scene calibrate"
     try:
@@ -196,8 +196,7 @@ def _calibrate(args) -> int:
                                      f"{'no paddle' if wave is None else repr(wave.type)}")
         components.append(wave.components)
     driven, target = components
-    if not np.allclose(driven.frequency, target.frequency, rtol=1e-9, atol=0.0) or \
-            len(driven.frequency) != len(target.frequency):
+    if not same_frequencies(driven, target):
         return input_error(prog, f"{args.target}: paddle.wave.components.frequency differs "
                                  f"from {args.scene}'s (the target must have the driven "
                                  f"frequencies)")
@@ -208,30 +207,23 @@ def _calibrate(args) -> int:
     t0, t1 = args.window
     if not t1 > t0:
         return input_error(prog, f"--window: end {t1:g} s is not after start {t0:g} s")
-    freq = np.array(driven.frequency)
     try:
         time, eta = read_elevation_series(args.forces, "gauge_elevation", args.gauge)
         step = float(np.median(np.diff(time))) if time.size > 1 else 0.0
         if time.size and (t0 < time[0] or t1 > time[-1] + 1.5 * step):
             raise ValueError(f"--window {t0:g}-{t1:g} s is outside the record "
                              f"({time[0]:g}-{time[-1]:g} s)")
-        z_next = calibrated_drive(
-            freq, np.array(driven.amplitude) * np.exp(1j * np.array(driven.phase)),
-            np.array(target.amplitude) * np.exp(1j * np.array(target.phase)), time, eta,
-            (t0, t1))
+        new = calibrate_components(driven, time, eta, target=target, window=(t0, t1))
     except (OSError, ValueError) as exc:
         return input_error(prog, f"{args.forces}: {exc}")
-    new = WaveComponents(frequency=tuple(map(float, freq)),
-                         amplitude=tuple(map(float, np.abs(z_next))),
-                         phase=tuple(map(float, np.angle(z_next))))
     wave = dataclasses.replace(scene.paddle.wave, components=new)
     calibrated = dataclasses.replace(scene, paddle=dataclasses.replace(scene.paddle, wave=wave))
-    order = np.argsort(target.amplitude)[::-1][:5]
-    for k in order:
+    for k in np.argsort(target.amplitude)[::-1][:5]:
         gain = new.amplitude[k] / target.amplitude[k]
         shift = math.degrees((new.phase[k] - target.phase[k] + math.pi) % (2 * math.pi) - math.pi)
-        print(f"{prog}: {freq[k]:.4g} Hz: drive {new.amplitude[k] * 1e3:.2f} mm for a target of "
-              f"{target.amplitude[k] * 1e3:.2f} mm ({gain:.3f}x), phase {shift:+.1f} deg")
+        print(f"{prog}: {new.frequency[k]:.4g} Hz: drive {new.amplitude[k] * 1e3:.2f} mm for a "
+              f"target of {target.amplitude[k] * 1e3:.2f} mm ({gain:.3f}x), phase "
+              f"{shift:+.1f} deg")
     code = _write(calibrated, args.output)
     try:
         load_scene(args.output, warn=False)  # the larger drive must still fit the flume

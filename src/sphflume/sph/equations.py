@@ -548,14 +548,13 @@ def shift_particles(n, x, z, gamma_x, gamma_z, near_wall, coefficient_h2, surfac
     volumes m/rho say instead of compacting; densities and velocities are carried unchanged
     (shifts are a small fraction of h).
     """
-    limit = surface_limit
     for a in prange(n):
         if near_wall[a] != 0:
             continue
         gx = gamma_x[a]
         gz = gamma_z[a]
         mag = math.sqrt(gx * gx + gz * gz)
-        if mag > limit:
+        if mag > surface_limit:
             continue
         dx_ = -coefficient_h2 * gx
         dz_ = -coefficient_h2 * gz

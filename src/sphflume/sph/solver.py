@@ -183,9 +183,10 @@ class Solver:
         # kernel gradient correction, equations.fluid_wall_forces); 0: correction everywhere
         blended = (params.kernel_correction and params.wall_ghost_terms
                    and not params.kernel_correction_at_surface)
-        self._surface_ref = (wall_line_integral(0.5 * params.dx, h, self._ghost_table)
-                             if blended else 0.0)
-        self._shift_surface_ref = wall_line_integral(0.5 * params.dx, h, self._ghost_table)
+        surface_truncation = wall_line_integral(0.5 * params.dx, h, self._ghost_table)
+        self._surface_ref = surface_truncation if blended else 0.0
+        # |grad C| above which a particle is in the free-surface band and not shifted (1/m)
+        self._shift_surface_limit = SHIFT_SURFACE_FRACTION * surface_truncation
         if params.particle_shifting < 0.0:
             raise ValueError(f"particle_shifting must be >= 0, got {params.particle_shifting!r}")
         self._wall_ghost_weight = (walls.ghost_weight.astype(np.float64) if params.wall_ghost_terms
@@ -387,8 +388,7 @@ class Solver:
             h = self._h
             equations.shift_particles(n, self.x, self.z, self.gamma_x, self.gamma_z,
                                       self._near_wall, prm.particle_shifting * h * h,
-                                      SHIFT_SURFACE_FRACTION * self._shift_surface_ref,
-                                      SHIFT_MAX_H * h)
+                                      self._shift_surface_limit, SHIFT_MAX_H * h)
         self.time += dt
         self.step_count += 1
         self._set_walls(self.time)

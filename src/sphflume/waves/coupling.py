@@ -53,7 +53,8 @@ from sphflume.waves.linear import piston_transfer_kh
 __all__ = [
     "Decomposition", "read_elevation_series", "uniform_series", "periodogram",
     "significant_components", "decompose", "paddle_phase", "piston_displacement_amplitude",
-    "harmonic_amplitudes", "calibrated_drive", "calibrate_components", "DEFAULT_ENERGY_FRACTION",
+    "harmonic_amplitudes", "calibrated_drive", "same_frequencies", "calibrate_components",
+    "DEFAULT_ENERGY_FRACTION",
 ]
 
 #: default share of the band's energy kept by :func:`significant_components`
@@ -291,17 +292,30 @@ def calibrated_drive(frequency, driven, target, time, measured,
     return driven * target / z_measured
 
 
-def calibrate_components(driven: Decomposition, time, measured, target: Decomposition | None = None,
-                         window: tuple[float, float] | None = None) -> Decomposition:
+def same_frequencies(a, b) -> bool:
+    """True when two component sets (``.frequency`` arrays or tuples, Hz) have the same
+    frequencies, to 1e-9 relative."""
+    fa, fb = np.asarray(a.frequency, dtype=float), np.asarray(b.frequency, dtype=float)
+    return fa.shape == fb.shape and bool(np.allclose(fa, fb, rtol=1e-9, atol=0.0))
+
+
+def calibrate_components(driven, time, measured, target=None,
+                         window: tuple[float, float] | None = None):
     """``driven`` with the amplitudes and phases of :func:`calibrated_drive` (a calibration
     pass): the components that make the flume reproduce ``target`` (default ``driven``, i.e.
     after the first run) at x_c, from the gauge record ``measured`` of a run driven by
-    ``driven``. The target's components must be the driven ones (same frequencies)."""
+    ``driven``. Components are a :class:`Decomposition` or a scene's ``WaveComponents``
+    (anything with ``frequency``, ``amplitude``, ``phase``); the result has ``driven``'s type
+    (tuples of floats where it had tuples). The target's frequencies must be the driven ones."""
     target = driven if target is None else target
-    if (target.frequency.shape != driven.frequency.shape
-            or not np.allclose(target.frequency, driven.frequency, rtol=1e-9, atol=0.0)):
+    if not same_frequencies(driven, target):
         raise ValueError("target and driven components must have the same frequencies")
-    z_next = calibrated_drive(driven.frequency, driven.amplitude * np.exp(1j * driven.phase),
-                              target.amplitude * np.exp(1j * target.phase), time, measured,
-                              window)
-    return replace(driven, amplitude=np.abs(z_next), phase=np.angle(z_next))
+    z_driven = np.asarray(driven.amplitude, dtype=float) * np.exp(
+        1j * np.asarray(driven.phase, dtype=float))
+    z_target = np.asarray(target.amplitude, dtype=float) * np.exp(
+        1j * np.asarray(target.phase, dtype=float))
+    z_next = calibrated_drive(driven.frequency, z_driven, z_target, time, measured, window)
+    amplitude, phase = np.abs(z_next), np.angle(z_next)
+    if isinstance(driven.amplitude, tuple):
+        amplitude, phase = tuple(map(float, amplitude)), tuple(map(float, phase))
+    return replace(driven, amplitude=amplitude, phase=phase)
