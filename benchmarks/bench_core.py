@@ -1,9 +1,11 @@
 """Core benchmark: still tank lattices of ~10k, 40k, 160k particles with full physics.
 
 Prints particles, neighbours per particle, steps, wall seconds, particle-steps per second,
-ns per particle-step, core-ns per neighbour interaction (ordered fluid pairs within 2h, two
-stages per step), threads, compile time (first call, separately) and peak memory (RSS).
+ns per particle-step, core-ns per neighbour interaction (ordered fluid pairs within 2h, in each
+rate evaluation: two per step with the predictor-corrector, one with Verlet), threads, compile
+time (first call, separately) and peak memory (RSS).
 Usage: python benchmarks/bench_core.py [--sizes 10000 40000 160000] [--steps 200] [--threads N]
+       [--integrator predictor_corrector|verlet]
 """
 from __future__ import annotations
 
@@ -14,14 +16,15 @@ import time
 
 import numba
 
+from sphflume.sph.solver import INTEGRATORS
 from sphflume.validation.tanks import still_tank
 
 
-def tank_for(n_particles: int, depth: float = 0.4):
+def tank_for(n_particles: int, depth: float = 0.4, integrator: str = "predictor_corrector"):
     """Tank 2.5 x depth wide with about n_particles at dx chosen accordingly."""
     width = 2.5 * depth
     dx = math.sqrt(width * depth / n_particles)
-    return still_tank(width=width, depth=depth, dx=dx), dx
+    return still_tank(width=width, depth=depth, dx=dx, integrator=integrator), dx
 
 
 def main(argv=None):
@@ -29,19 +32,20 @@ def main(argv=None):
     ap.add_argument("--sizes", type=int, nargs="+", default=[10_000, 40_000, 160_000])
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--threads", type=int, default=None)
+    ap.add_argument("--integrator", choices=INTEGRATORS, default="predictor_corrector")
     args = ap.parse_args(argv)
     if args.threads:
         numba.set_num_threads(args.threads)
     threads = numba.get_num_threads()
     t0 = time.perf_counter()
-    small, _ = tank_for(500)
+    small, _ = tank_for(500, integrator=args.integrator)
     small.run(small.time + 10 * small.dt)
     compile_s = time.perf_counter() - t0
-    print(f"threads {threads}; first call (compile or cache load) {compile_s:.1f} s")
+    print(f"integrator {args.integrator}; threads {threads}; first call (compile or cache load) {compile_s:.1f} s")
     print(f"{'particles':>10} {'dx_mm':>6} {'neigh':>6} {'steps':>6} {'wall_s':>7} "
           f"{'Mps/s':>7} {'ns/ps':>7} {'core-ns/int':>11} {'peakMB':>7}")
     for n in args.sizes:
-        solver, dx = tank_for(n)
+        solver, dx = tank_for(n, integrator=args.integrator)
         solver.run(solver.time + 5 * solver.dt)  # warm
         pairs = solver.neighbour_pairs()
         steps0 = solver.stats.steps
@@ -51,7 +55,7 @@ def main(argv=None):
         wall = time.perf_counter() - t0
         steps = solver.stats.steps - steps0
         ps = solver.n * steps
-        inter = 2 * pairs * steps
+        inter = solver.stages_per_step * pairs * steps
         peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
         print(f"{solver.n:10d} {dx * 1e3:6.2f} {pairs / solver.n:6.1f} {steps:6d} {wall:7.2f} "
               f"{ps / wall / 1e6:7.2f} {1e9 * wall / ps:7.1f} {1e9 * wall * threads / inter:11.1f} "

@@ -1,4 +1,5 @@
-"""Speed against error of the time step (issue #7): the Courant number and the sound speed.
+"""Speed against error of the time step (issue #7): the Courant number, the sound speed and
+the integrator.
 
 The acoustic condition sets the step of every breakwater run, dt = CFL h / (c0 + ...) with
 c0 = coef sqrt(g h_swl) (Monaghan & Kos 1999; the paper's CFL 0.2 and coef 16 give its
@@ -12,7 +13,10 @@ wave against the run at CFL 0.2, coef 16 (the default, the paper's):
     python validation/time_step.py            # tabulate what --out holds
 
 Variants: (CFL, coef) = (0.2, 16) reference, (0.2001, 16) its noise twin (a step 0.05 %
-longer: what differs from the reference is chaos, not the time step), (0.4, 16), (0.4, 10). Writes, under --out
+longer: what differs from the reference is chaos, not the time step), (0.4, 16), (0.4, 10),
+all predictor-corrector, and (0.2, 16) with the Verlet integrator (the same steps, one rate
+evaluation each instead of two). The speed-up counts rate evaluations (particle-steps times
+evaluations per step); wall times of runs side by side are noisy. Writes, under --out
 (default validation/out/time_step), one directory per run (scene.yaml, forces.nc, out/) and
 time_step.csv, time_step.md and time_step.png/pdf. Differences of the force statistics below
 the sampling noise of two waves per statistic (README: a median 22 % between runs that differ
@@ -36,21 +40,29 @@ import yaml
 
 from sphflume.analysis.convergence import QUANTITIES, UNITS, run_quantities
 
-#: (CFL, coef); CFL 0.2001 is the reference's twin: a 0.05 % longer step, no systematic change,
-#: so its difference from the reference is the sampling noise of the statistics
-VARIANTS = ((0.2, 16.0), (0.2001, 16.0), (0.4, 16.0), (0.4, 10.0))
+PC, VERLET = "predictor_corrector", "verlet"
+#: (CFL, coef, integrator); CFL 0.2001 is the reference's twin: a 0.05 % longer step, no
+#: systematic change, so its difference from the reference is the sampling noise of the
+#: statistics
+VARIANTS = ((0.2, 16.0, PC), (0.2001, 16.0, PC), (0.4, 16.0, PC), (0.4, 10.0, PC),
+            (0.2, 16.0, VERLET))
 REFERENCE = VARIANTS[0]
+TWIN = VARIANTS[1]
+#: rate evaluations per step
+EVALUATIONS = {PC: 2, VERLET: 1}
 CONFIG = "config/config.yaml"
 
 
-def run_dir(out: Path, case: str, dx: float, cfl: float, coef: float) -> Path:
-    return out / f"{case}_dx{dx:g}_cfl{cfl:g}_c{coef:g}"
+def run_dir(out: Path, case: str, dx: float, cfl: float, coef: float, integrator: str) -> Path:
+    suffix = "" if integrator == PC else f"_{integrator}"
+    return out / f"{case}_dx{dx:g}_cfl{cfl:g}_c{coef:g}{suffix}"
 
 
-def run_one(out: Path, case: str, dx: float, cfl: float, coef: float, end_time: float) -> Path:
+def run_one(out: Path, case: str, dx: float, cfl: float, coef: float, integrator: str,
+            end_time: float) -> Path:
     """Scene, run and analysis of one variant through the command line (as a user would)."""
     d, H = (float(v[1:]) for v in case.split("_"))
-    where = run_dir(out, case, dx, cfl, coef)
+    where = run_dir(out, case, dx, cfl, coef, integrator)
     where.mkdir(parents=True, exist_ok=True)
     if (where / "out" / "summary.json").exists():
         return where
@@ -60,7 +72,7 @@ def run_one(out: Path, case: str, dx: float, cfl: float, coef: float, end_time: 
                           f"{dx:g}", "--end-time", f"{end_time:g}", "--config", CONFIG,
                           "-o", str(scene)], check=True)
     data = yaml.safe_load(scene.read_text())
-    data.setdefault("numerics", {}).update(cfl=cfl, sound_speed_coef=coef)
+    data.setdefault("numerics", {}).update(cfl=cfl, sound_speed_coef=coef, integrator=integrator)
     scene.write_text(yaml.safe_dump(data, sort_keys=False))
     with open(where / "run.log", "w") as log:
         subprocess.run(cli + ["run", str(scene), "-o", str(where / "forces.nc"), "--threads",
@@ -91,6 +103,7 @@ def failed_rows(where: Path) -> list[dict]:
     base = {"case": case, "dx_m": float(data["numerics"]["dx"]),
             "cfl": float(data["numerics"]["cfl"]),
             "sound_speed_coef": float(data["numerics"]["sound_speed_coef"]),
+            "integrator": data["numerics"].get("integrator", PC),
             "status": "stopped: " + why[0]}
     return [{**base, "quantity": q, "unit": UNITS[q], "value": np.nan} for q in QUANTITIES]
 
@@ -104,9 +117,12 @@ def table(out: Path) -> pd.DataFrame:
         s = json.loads(path.read_text())
         data = yaml.safe_load((path.parent.parent / "scene.yaml").read_text())["numerics"]
         run = s["run"]
+        integrator = data.get("integrator", PC)
         base = {"case": s["case"]["id"], "dx_m": run["dx_m"], "cfl": float(data["cfl"]),
-                "sound_speed_coef": float(data["sound_speed_coef"]), "n_fluid": run["n_fluid"],
-                "steps": run["steps"], "particle_steps": run["n_fluid"] * run["steps"],
+                "sound_speed_coef": float(data["sound_speed_coef"]), "integrator": integrator,
+                "n_fluid": run["n_fluid"], "steps": run["steps"],
+                "particle_steps": run["n_fluid"] * run["steps"],
+                "evaluations": run["n_fluid"] * run["steps"] * EVALUATIONS[integrator],
                 "wall_seconds": run["wall_seconds"], "escaped": escaped(path.parent.parent),
                 "status": "ok"}
         for name, value in run_quantities(s).items():
@@ -115,44 +131,56 @@ def table(out: Path) -> pd.DataFrame:
     df = pd.DataFrame(rows)
     if df.empty:
         return df
-    ref = df[(df.cfl == REFERENCE[0]) & (df.sound_speed_coef == REFERENCE[1])]
+    ref = df[_is(df, REFERENCE)]
     key = ["case", "dx_m", "quantity"]
-    df = df.merge(ref[key + ["value", "particle_steps"]].rename(
-        columns={"value": "reference_value", "particle_steps": "reference_particle_steps"}),
+    df = df.merge(ref[key + ["value", "evaluations", "wall_seconds"]].rename(
+        columns={"value": "reference_value", "evaluations": "reference_evaluations",
+                 "wall_seconds": "reference_wall_seconds"}),
         on=key, how="left")
     df["error_vs_reference"] = df.value / df.reference_value - 1.0
-    df["speed_up"] = df.reference_particle_steps / df.particle_steps
+    df["speed_up"] = df.reference_evaluations / df.evaluations
+    df["wall_ratio"] = df.reference_wall_seconds / df.wall_seconds
     # per case: the variants in VARIANTS order (others last); quantities in QUANTITIES order
     order = {q: i for i, q in enumerate(QUANTITIES)}
     rank = {v: i for i, v in enumerate(VARIANTS)}
     df["_q"] = df.quantity.map(order)
-    df["_v"] = [rank.get((a, b), len(rank)) for a, b in zip(df.cfl, df.sound_speed_coef)]
+    df["_v"] = [rank.get((a, b, c), len(rank))
+                for a, b, c in zip(df.cfl, df.sound_speed_coef, df.integrator)]
     df = df.sort_values(["case", "dx_m", "_v", "_q"])
     return df.drop(columns=["_q", "_v"]).reset_index(drop=True)
 
 
+def _is(df: pd.DataFrame, variant) -> pd.Series:
+    """Rows of one (CFL, coef, integrator) variant."""
+    cfl, coef, integrator = variant
+    return (np.isclose(df.cfl, cfl) & np.isclose(df.sound_speed_coef, coef)
+            & (df.integrator == integrator))
+
+
 def markdown(df: pd.DataFrame) -> str:
-    lines = ["| case | dx (m) | CFL | coef | steps | speed-up | escaped | "
-             + " | ".join(QUANTITIES) + " |", "|" + "---|" * (7 + len(QUANTITIES))]
-    for (case, dx, cfl, coef), g in df.groupby(["case", "dx_m", "cfl", "sound_speed_coef"],
-                                                sort=False):
+    lines = ["| case | dx (m) | integrator | CFL | coef | steps | speed-up | wall ratio | escaped | "
+             + " | ".join(QUANTITIES) + " |", "|" + "---|" * (9 + len(QUANTITIES))]
+    for (case, dx, integrator, cfl, coef), g in df.groupby(
+            ["case", "dx_m", "integrator", "cfl", "sound_speed_coef"], sort=False):
         by_q = g.set_index("quantity")
         cells = []
         for q in QUANTITIES:
             v, e = by_q.value.get(q, np.nan), by_q.error_vs_reference.get(q, np.nan)
             if not np.isfinite(v):
                 cells.append("–")
-            elif (cfl, coef) == REFERENCE:
+            elif (cfl, coef, integrator) == REFERENCE:
                 cells.append(f"{v:.3g}")
             else:
                 cells.append(f"{v:.3g} ({100 * e:+.0f} %)")
         row = g.iloc[0]
+        label = "PC" if integrator == PC else integrator
         if row.status != "ok":
-            lines.append(f"| {case} | {dx:g} | {cfl:g} | {coef:g} | – | – | – | "
+            lines.append(f"| {case} | {dx:g} | {label} | {cfl:g} | {coef:g} | – | – | – | – | "
                          f"{row.status} |" + " |" * (len(QUANTITIES) - 1))
             continue
-        lines.append(f"| {case} | {dx:g} | {cfl:g} | {coef:g} | {int(row.steps):,} | "
-                     f"{row.speed_up:.2f}× | {int(row.escaped)} | " + " | ".join(cells) + " |")
+        lines.append(f"| {case} | {dx:g} | {label} | {cfl:g} | {coef:g} | {int(row.steps):,} | "
+                     f"{row.speed_up:.2f}× | {row.wall_ratio:.2f}× | {int(row.escaped)} | "
+                     + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -167,23 +195,28 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
     markers = dict(zip(cases, "osD^v"))
     for ax, q in zip(axes, quantities):
         g = df[df.quantity == q]
-        twin = np.isclose(g.cfl, VARIANTS[1][0]) & np.isclose(g.sound_speed_coef,
-                                                             VARIANTS[1][1])
+        twin = _is(g, TWIN)
+        verlet = g.integrator == VERLET
         for case in cases:
-            c = g[(g.case == case) & ~twin].sort_values("speed_up")
+            c = g[(g.case == case) & ~twin & ~verlet].sort_values("speed_up")
             line, = ax.plot(c.speed_up, 100 * c.error_vs_reference, marker=markers[case],
                             label=case)
             t = g[(g.case == case) & twin]
             ax.plot(t.speed_up, 100 * t.error_vs_reference, ls="none", marker=markers[case],
                     mfc="none", mec=line.get_color(),
                     label="noise twin (CFL 0.2001)" if case == cases[-1] else None)
+            v = g[(g.case == case) & verlet]
+            ax.plot(v.speed_up, 100 * v.error_vs_reference, ls="none", marker=markers[case],
+                    mfc=line.get_color(), mec="k", ms=8,
+                    label="Verlet, CFL 0.2" if case == cases[-1] else None)
         ax.axhline(0, color="k", lw=0.6)
         ax.set_title(q, fontsize=9)
-        ax.set_xlabel("speed-up (particle-steps)")
+        ax.set_xlabel("speed-up (rate evaluations)")
     axes[0].set_ylabel("change vs CFL 0.2, coef 16 (%)")
     axes[-1].legend(fontsize=7)
     fig.suptitle("Time step: CFL 0.2 → 0.4 (×2), then coef 16 → 10 (×1.6); hollow: the "
-                 "reference's noise twin; runs that stopped are in the table only", fontsize=9)
+                 "reference's noise twin; black-edged: Verlet (×2); runs that stopped are in "
+                 "the table only", fontsize=9)
     fig.tight_layout()
     for ext in ("png", "pdf"):
         fig.savefig(f"{stem}.{ext}", dpi=150)
@@ -197,14 +230,19 @@ def main(argv=None) -> int:
     ap.add_argument("--dx", type=float, default=0.02)
     ap.add_argument("--end-time", type=float, default=10.0)
     ap.add_argument("--jobs", type=int, default=2, help="runs at once (one thread each)")
+    ap.add_argument("--only", nargs="+", type=int, default=None,
+                    help="indices into VARIANTS to run (default: all; the reference, 0, is "
+                         "needed for the comparison)")
     ap.add_argument("--out", type=Path, default=Path("validation/out/time_step"))
     args = ap.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
+    args.variants = VARIANTS if args.only is None else [VARIANTS[i] for i in args.only]
     if args.run:
         os.environ.setdefault("NUMBA_CACHE_DIR", str(Path(".numba_cache").resolve()))
         with ThreadPoolExecutor(args.jobs) as pool:
-            futures = [pool.submit(run_one, args.out, case, args.dx, cfl, coef, args.end_time)
-                       for case in args.cases for cfl, coef in VARIANTS]
+            futures = [pool.submit(run_one, args.out, case, args.dx, cfl, coef, integrator,
+                                   args.end_time)
+                       for case in args.cases for cfl, coef, integrator in args.variants]
             for f in futures:
                 print(f"done: {f.result()}", flush=True)
     df = table(args.out)

@@ -62,6 +62,11 @@ properties:
       profile: {type: string, default: quick, description: name of the resolution profile}
       dx: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.02, description: particle spacing, m}
       end_time: {type: number, exclusiveMinimum: 0, default: 20.0, description: simulated time, s}
+      integrator:
+        type: string
+        enum: [predictor_corrector, verlet]
+        default: predictor_corrector
+        description: "time integration of every case (the scene's numerics.integrator): predictor_corrector (the paper) or verlet (one rate evaluation per step: about half the cost; README, Time step)"
   analysis:
     type: object
     additionalProperties: false

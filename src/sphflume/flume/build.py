@@ -28,7 +28,8 @@ def solver_params(scene, max_escaped: int | None = None) -> SolverParams:
     kwargs = dict(
         dx=num.dx, still_water_depth=num.reference_depth, still_water_level=scene.water_level,
         h_factor=num.h_factor, rest_density=num.rest_density, gravity=num.gravity,
-        sound_speed_coef=num.sound_speed_coef, cfl=num.cfl, laminar_viscosity=phy.viscosity,
+        sound_speed_coef=num.sound_speed_coef, cfl=num.cfl, integrator=num.integrator,
+        verlet_euler_every=num.verlet_euler_every, laminar_viscosity=phy.viscosity,
         sps=phy.sps, artificial_alpha=phy.artificial_alpha, xsph_epsilon=phy.xsph_epsilon,
         kernel_correction=phy.kernel_correction,
         kernel_correction_at_surface=phy.kernel_correction_at_surface,

@@ -31,7 +31,7 @@ from sphflume.waves.paddle import ABSORPTION_GAUGE_DX
 
 #: solver arrays saved in a checkpoint (current, cell-sorted order)
 _STATE_ARRAYS = ("x", "z", "u", "w", "rho", "mass", "tau_xx", "tau_xz", "tau_zz",
-                 "particle_id", "active")
+                 "u_previous", "w_previous", "rho_previous", "particle_id", "active")
 #: how often (steps) the neighbour count is sampled for the cost figures
 _PAIR_SAMPLE_EVERY = 200
 
@@ -235,6 +235,7 @@ class FlumeRun:
         s = self.solver
         meta = {"time": s.time, "step": s.step_count, "dt": s.dt,
                 "escaped_total": s.escaped_total, "stat_steps": s.stats.steps,
+                "verlet_restart": s.verlet_restart, "dt_previous": s._dt_previous,
                 "wall_seconds": self.wall_seconds_before + s.stats.compute_seconds,
                 "paddle": self.paddle.to_dict() if self.paddle is not None else None,
                 "eta_paddle": self.eta_paddle, "paddle_datum": self.paddle_datum, "scene": str(self.scene_path)}
@@ -258,6 +259,8 @@ class FlumeRun:
             getattr(s, k)[:] = arrays[f"solver.{k}"]
         s.time, s.step_count, s.dt = float(meta["time"]), int(meta["step"]), float(meta["dt"])
         s.escaped_total = int(meta["escaped_total"])
+        s.verlet_restart = bool(meta.get("verlet_restart", True))
+        s._dt_previous = float(meta.get("dt_previous", 0.0))
         self._gauge_reading = None  # the state was replaced in place
         s.stats.steps = int(meta["stat_steps"])
         self.wall_seconds_before = float(meta["wall_seconds"])
@@ -351,7 +354,7 @@ class FlumeRun:
                     dx_fine=float(fine.params.dx), n_coarse=int(old.n), n_fine=int(fine.n),
                     escaped_coarse=int(old.escaped_total), daughters=int(k))
         # cost counters of the coarse phase (the neighbour samples restart at the fine dx)
-        info["interactions_coarse"] = (2.0 * float(np.mean(self.pair_samples))
+        info["interactions_coarse"] = (old.stages_per_step * float(np.mean(self.pair_samples))
                                        * old.stats.steps if self.pair_samples else 0.0)
         info["particle_steps_coarse"] = float(old.n) * old.stats.steps
         info["stat_steps_coarse"] = int(old.stats.steps)
@@ -412,6 +415,7 @@ class FlumeRun:
             "scene_yaml": dump_scene(sc), "case": sc.name, "dx_m": sc.numerics.dx,
             "n_fluid": s.n, "n_wall": s.walls.size, "steps": s.step_count,
             "threads": s.threads, "wall_seconds": wall_seconds,
+            "integrator": s.params.integrator, "rate_evaluations_per_step": s.stages_per_step,
             "ns_per_interaction": ns_inter, "ns_per_particle_step": ns_ps,
             "sphflume_version": __version__, "git_revision": git_revision(),
             "physics_hash": physics_hash(), "still_water_level_m": sc.water_level,
@@ -484,12 +488,12 @@ class FlumeRun:
         s = self.solver
         wall = self.wall_seconds_before + s.stats.compute_seconds
         mean_pairs = float(np.mean(self.pair_samples)) if self.pair_samples else float(s.neighbour_pairs())
-        interactions = 2.0 * mean_pairs * max(s.stats.steps, 1)  # two stages per step
+        interactions = s.stages_per_step * mean_pairs * max(s.stats.steps, 1)
         particle_steps = s.n * max(s.stats.steps, 1)
         if self.refined:  # the coarse phase at its own particle count and neighbours
             info = self.refine_info
             fine_steps = max(s.stats.steps - info["stat_steps_coarse"], 1)
-            interactions = info["interactions_coarse"] + 2.0 * mean_pairs * fine_steps
+            interactions = info["interactions_coarse"] + s.stages_per_step * mean_pairs * fine_steps
             particle_steps = info["particle_steps_coarse"] + s.n * fine_steps
         ns_inter = 1e9 * wall * s.threads / interactions if interactions else math.nan
         ns_ps = 1e9 * wall / particle_steps

@@ -37,6 +37,8 @@ class Numerics:
     sound_speed_coef: float = 16.0
     reference_depth: float | None = None  # resolved by the loader
     cfl: float = 0.2
+    integrator: str = "predictor_corrector"
+    verlet_euler_every: int = 40
     rest_density: float = 1000.0
     gravity: float = 9.81
     wall_clearance: float = 0.5

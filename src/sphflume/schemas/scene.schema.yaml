@@ -37,6 +37,12 @@ properties:
         default: null
         description: depth for c0, m (null = water_level - lowest wall z)
       cfl: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.2, description: CFL number}
+      integrator:
+        type: string
+        enum: [predictor_corrector, verlet]
+        default: predictor_corrector
+        description: "time integration: predictor_corrector (Monaghan 1989, the paper) or verlet (one rate evaluation per step, an Euler step every verlet_euler_every steps; docs/scene.md)"
+      verlet_euler_every: {type: integer, minimum: 1, default: 40, description: "Verlet: an Euler step every N steps (SPHysics 2D, DualSPHysics: 40)"}
       rest_density: {type: number, exclusiveMinimum: 0, default: 1000.0, description: rho0, kg/m^3}
       gravity: {type: number, exclusiveMinimum: 0, default: 9.81, description: g, m/s^2 (acts towards -z)}
       wall_clearance:

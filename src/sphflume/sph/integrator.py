@@ -1,10 +1,21 @@
-"""Predictor-corrector time integration (Monaghan 1989) as done in SPHysics 2D.
+"""Time integration: predictor-corrector (Monaghan 1989, the paper's and SPHysics 2D's
+default) and Verlet (Verlet 1967, as in SPHysics 2D and DualSPHysics), one rate evaluation
+per step instead of two.
 
-With rates R(y) and step dt:
+Predictor-corrector, with rates R(y) and step dt:
     predictor   y_half = y_n + dt/2 R(y_n)
     corrector   y_tilde = y_n + dt/2 R(y_half)
     final       y_{n+1} = 2 y_tilde - y_n = y_n + dt R(y_half)
 Positions advance with the (XSPH-corrected) velocity of the stage.
+
+Verlet (verlet_step), with F = (du/dt, dw/dt), D = drho/dt at t_n:
+    r_{n+1} = r_n + dt v_n + dt^2/2 F_n
+    v_{n+1} = v_{n-1} + (dt_{n-1} + dt_n) F_n,   rho_{n+1} = rho_{n-1} + (dt_{n-1} + dt_n) D_n
+and, every N steps (SPHysics 2D, DualSPHysics: N = 40) and after any change of state that the
+n-1 values do not know (start, Shepard filter, resume), an Euler step v_{n+1} = v_n + dt F_n,
+rho_{n+1} = rho_n + dt D_n that keeps the odd and even steps from decoupling. SPHysics 2D and
+DualSPHysics write 2 dt for dt_{n-1} + dt_n; the sum (ours) keeps a step that is shortened to
+land on an output or end time from throwing the velocity back to v_{n-1}.
 """
 from __future__ import annotations
 
@@ -27,6 +38,33 @@ def advance(n, dt, x0, z0, u0, w0, rho0, adv_u, adv_w, ax, az, drho_dt, x, z, u,
         u[i] = u0[i] + dt * ax[i]
         w[i] = w0[i] + dt * az[i]
         rho[i] = rho0[i] + dt * drho_dt[i]
+
+
+@njit(cache=True, parallel=True)
+def verlet_step(n, dt, dt_previous, euler, x, z, u, w, rho, u_previous, w_previous,
+                rho_previous, adv_u, adv_w, ax, az, drho_dt):
+    """One Verlet step for the first n particles (module docstring): positions with velocity
+    (adv_u, adv_w), which may alias u, w; the n-1 values are replaced by the n values.
+    ``euler``: an Euler step for velocity and density instead of the leapfrog."""
+    span = dt_previous + dt
+    half_dt2 = 0.5 * dt * dt
+    for i in prange(n):
+        x[i] += dt * adv_u[i] + half_dt2 * ax[i]
+        z[i] += dt * adv_w[i] + half_dt2 * az[i]
+        un = u[i]
+        wn = w[i]
+        rhon = rho[i]
+        if euler:
+            u[i] = un + dt * ax[i]
+            w[i] = wn + dt * az[i]
+            rho[i] = rhon + dt * drho_dt[i]
+        else:
+            u[i] = u_previous[i] + span * ax[i]
+            w[i] = w_previous[i] + span * az[i]
+            rho[i] = rho_previous[i] + span * drho_dt[i]
+        u_previous[i] = un
+        w_previous[i] = wn
+        rho_previous[i] = rhon
 
 
 @njit(cache=True, parallel=True)

@@ -69,6 +69,10 @@ class SolverParams:
     wall_corner_terms: bool = False     #: corner-aware ghost terms at convex corners (with ghosts)
     barrier_range_dx: float = 0.5       #: range of the repulsive barrier in dx (SPHysics: 2h/dx)
     shepard_every: int = 30             #: Shepard filter period in steps (0: off)
+    #: time integration: "predictor_corrector" (Monaghan 1989; the paper) or "verlet" (one rate
+    #: evaluation per step; integrator.verlet_step)
+    integrator: str = "predictor_corrector"
+    verlet_euler_every: int = 40        #: Verlet: an Euler step every N steps (SPHysics 2D: 40)
     shepard_region: tuple[float, float, float, float] = (-math.inf, math.inf, -math.inf, math.inf)
     max_escaped: int = 0                #: escapes tolerated before the run stops (-1: any number)
     dt_collapse_ratio: float = 1.0e-3   #: stop when dt < ratio * initial acoustic dt
@@ -98,6 +102,10 @@ class SolverParams:
         return eos.tait_stiffness(self.ref_sound_speed, self.rest_density)
 
 
+#: time integration schemes of SolverParams.integrator
+INTEGRATORS = ("predictor_corrector", "verlet")
+
+
 class WallMotion(Protocol):
     """Kinematics of a moving wall group: (offset_x, offset_z, velocity_x, velocity_z) at t."""
 
@@ -115,7 +123,8 @@ class Solver:
     """2D WCSPH solver (paper section 2). Fluid arrays are kept cell-sorted; ``particle_id``
     maps each slot to the particle's index at construction."""
 
-    FLUID_FIELDS = ("x", "z", "u", "w", "rho", "mass", "tau_xx", "tau_xz", "tau_zz")
+    FLUID_FIELDS = ("x", "z", "u", "w", "rho", "mass", "tau_xx", "tau_xz", "tau_zz",
+                    "u_previous", "w_previous", "rho_previous")  # the last three: Verlet's n-1
 
     def __init__(self, params: SolverParams, fluid_x, fluid_z, fluid_rho, fluid_mass,
                  walls: WallParticles, domain: tuple[float, float, float, float],
@@ -187,6 +196,14 @@ class Solver:
         self._surface_ref = surface_truncation if blended else 0.0
         # |grad C| above which a particle is in the free-surface band and not shifted (1/m)
         self._shift_surface_limit = SHIFT_SURFACE_FRACTION * surface_truncation
+        if params.integrator not in INTEGRATORS:
+            raise ValueError(f"integrator must be one of {INTEGRATORS}, got {params.integrator!r}")
+        if params.verlet_euler_every < 1:
+            raise ValueError(f"verlet_euler_every must be >= 1, got {params.verlet_euler_every!r}")
+        self._verlet = params.integrator == "verlet"
+        #: the next Verlet step is an Euler step (no n-1 state yet, or one it does not know)
+        self.verlet_restart = True
+        self._dt_previous = 0.0
         if params.particle_shifting < 0.0:
             raise ValueError(f"particle_shifting must be >= 0, got {params.particle_shifting!r}")
         self._wall_ghost_weight = (walls.ghost_weight.astype(np.float64) if params.wall_ghost_terms
@@ -267,6 +284,8 @@ class Solver:
         self.active[idx] = False
         self.u[idx] = 0.0
         self.w[idx] = 0.0
+        self.u_previous[idx] = 0.0
+        self.w_previous[idx] = 0.0
         self.escaped_total += int(idx.size)
         limit = self.params.max_escaped
         if limit >= 0 and self.escaped_total > limit:
@@ -355,13 +374,16 @@ class Solver:
 
     # ------------------------------------------------------------------ stepping
     def step(self):
-        """One predictor-corrector step of size self.dt; then the next dt."""
+        """One step of size self.dt (predictor-corrector or Verlet: params.integrator); then the
+        next dt."""
         prm = self.params
         t0 = _time.perf_counter()
         dt = self.dt
         self._sort()
         self._sort_walls()
-        if prm.shepard_every > 0 and self.step_count > 0 and self.step_count % prm.shepard_every == 0:
+        shepard_now = (prm.shepard_every > 0 and self.step_count > 0
+                       and self.step_count % prm.shepard_every == 0)
+        if shepard_now:
             x_lo, x_hi, z_lo, z_hi = prm.shepard_region
             equations.shepard_density(self.n_active, self.x, self.z, self.rho, self.mass,
                                       self.cell, self.cell_start, self.grid.nx, self.grid.nz,
@@ -371,20 +393,23 @@ class Solver:
         n = self.n_active
         y0 = self._y0
         self._y0_rows[:, :n] = self._fluid[:5, :n]
-        # predictor: rates at t_n
-        self._set_walls(self.time)
-        adv_u, adv_w = self._rates()
-        integrator.advance(n, 0.5 * dt, y0["x"], y0["z"], y0["u"], y0["w"], y0["rho"],
-                           adv_u, adv_w, self.ax, self.az, self.drho_dt,
-                           self.x, self.z, self.u, self.w, self.rho)
-        # corrector: rates at t_n + dt/2, then y_{n+1} = y_n + dt R(y_half)
-        self._set_walls(self.time + 0.5 * dt)
-        adv_u, adv_w = self._rates()
-        integrator.advance(n, dt, y0["x"], y0["z"], y0["u"], y0["w"], y0["rho"],
-                           adv_u, adv_w, self.ax, self.az, self.drho_dt,
-                           self.x, self.z, self.u, self.w, self.rho)
+        if self._verlet:
+            self._verlet_advance(dt, shepard_now)
+        else:
+            # predictor: rates at t_n
+            self._set_walls(self.time)
+            adv_u, adv_w = self._rates()
+            integrator.advance(n, 0.5 * dt, y0["x"], y0["z"], y0["u"], y0["w"], y0["rho"],
+                               adv_u, adv_w, self.ax, self.az, self.drho_dt,
+                               self.x, self.z, self.u, self.w, self.rho)
+            # corrector: rates at t_n + dt/2, then y_{n+1} = y_n + dt R(y_half)
+            self._set_walls(self.time + 0.5 * dt)
+            adv_u, adv_w = self._rates()
+            integrator.advance(n, dt, y0["x"], y0["z"], y0["u"], y0["w"], y0["rho"],
+                               adv_u, adv_w, self.ax, self.az, self.drho_dt,
+                               self.x, self.z, self.u, self.w, self.rho)
         if prm.particle_shifting > 0.0:
-            # the kernel-sum gradients of the corrector stage (positions of t_n + dt/2)
+            # the kernel-sum gradients of the last stage (positions of t_n + dt/2; Verlet: t_n)
             h = self._h
             equations.shift_particles(n, self.x, self.z, self.gamma_x, self.gamma_z,
                                       self._near_wall, prm.particle_shifting * h * h,
@@ -405,6 +430,25 @@ class Solver:
         self.stats.compute_seconds += _time.perf_counter() - t0
         for obs in self.observers:
             obs(self)
+
+    def _verlet_advance(self, dt: float, filtered: bool):
+        """Verlet: rates at t_n, then r, v, rho at t_n+1 (integrator.verlet_step); an Euler
+        step every verlet_euler_every steps, after a Shepard filter and on a restart."""
+        prm = self.params
+        self._set_walls(self.time)
+        adv_u, adv_w = self._rates()
+        euler = (self.verlet_restart or filtered
+                 or self.step_count % prm.verlet_euler_every == 0)
+        integrator.verlet_step(self.n_active, dt, self._dt_previous, euler, self.x, self.z,
+                               self.u, self.w, self.rho, self.u_previous, self.w_previous,
+                               self.rho_previous, adv_u, adv_w, self.ax, self.az, self.drho_dt)
+        self._dt_previous = dt
+        self.verlet_restart = False
+
+    @property
+    def stages_per_step(self) -> int:
+        """Rate evaluations (pair-loop passes) per step: 2 (predictor-corrector) or 1 (Verlet)."""
+        return 1 if self._verlet else 2
 
     def _worst_particle_text(self) -> str:
         n = self.n_active
@@ -466,6 +510,8 @@ class Solver:
                 n = self.n_active
                 self.u[:n] *= factor
                 self.w[:n] *= factor
+                self.u_previous[:n] *= factor
+                self.w_previous[:n] *= factor
         finally:
             self.motions = motions
         self.time, self.step_count = t_start, steps_start
@@ -474,6 +520,7 @@ class Solver:
         self.tau_zz[:] = 0.0
         self.u[: self.n_active] = 0.0
         self.w[: self.n_active] = 0.0
+        self.verlet_restart = True
         self._set_walls(self.time)
         self._sort_walls()
         self._rates()

@@ -1,0 +1,119 @@
+"""Verlet time integration (one rate evaluation per step): the scheme itself, the SPH checks of
+the core with it, and a resumed run that repeats an uninterrupted one."""
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphflume.flume.run import FlumeRun
+from sphflume.scene import SceneError, scene_from_dict, write_scene
+from sphflume.scene.breakwater import composite_breakwater
+from sphflume.sph.integrator import verlet_step
+from sphflume.validation import tanks
+
+
+def test_verlet_step_is_exact_for_a_constant_acceleration_with_uneven_steps():
+    # r_{n+1} = r_n + dt v_n + dt^2/2 a and v_{n+1} = v_{n-1} + (dt_{n-1} + dt_n) a are exact
+    # for constant a whatever the steps; with 2 dt for the sum (SPHysics 2D, DualSPHysics) the
+    # short step below would throw the velocity back by about a * dt
+    n = 3
+    x0, v0, acc, drho = np.array([0.0, 1.0, -2.0]), np.array([0.5, -1.0, 0.0]), -9.81, 40.0
+    x, z = x0.copy(), np.zeros(n)
+    u, w, rho = v0.copy(), np.zeros(n), np.full(n, 1000.0)
+    u_prev, w_prev, rho_prev = np.zeros(n), np.zeros(n), np.zeros(n)
+    ax, az, drho_dt = np.full(n, acc), np.zeros(n), np.full(n, drho)
+    t, dt_prev = 0.0, 0.0
+    for k, dt in enumerate([1e-3, 1.2e-3, 0.9e-3, 1.1e-5, 1e-3, 1.3e-3]):
+        verlet_step(n, dt, dt_prev, k == 0, x, z, u, w, rho, u_prev, w_prev, rho_prev,
+                    u, w, ax, az, drho_dt)
+        t += dt
+        dt_prev = dt
+        np.testing.assert_allclose(x, x0 + v0 * t + 0.5 * acc * t * t, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(u, v0 + acc * t, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(rho, 1000.0 + drho * t, rtol=0, atol=1e-10)
+
+
+def test_verlet_still_tank_stays_at_rest():
+    # measured (1.0 m x 0.4 m, dx = 0.02 m, 2 s after the settle): max speed 0.029 m/s (1.5 %
+    # of sqrt(g h)), pressure error 4.2 % (predictor-corrector 6.5 %: the xfail in
+    # test_sph_core), in 15,432 steps as the predictor-corrector's 15,430, at half the rates
+    solver = tanks.still_tank(width=1.0, depth=0.4, dx=0.02, integrator="verlet")
+    mass0 = np.sort(solver.mass)
+    solver.settle(0.5, damping_time=0.05)
+    solver.run(2.0)
+    metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
+    print(f"still tank, Verlet: max speed {metrics.max_speed:.4f} m/s, pressure error "
+          f"{metrics.max_pressure_error:.3f}, zero-pressure level "
+          f"{metrics.zero_pressure_level:.4f} m")
+    assert metrics.max_speed < 0.02 * metrics.reference_speed
+    assert metrics.max_pressure_error < 0.10
+    assert metrics.escaped == 0 and metrics.crossed_walls == 0
+    assert np.array_equal(np.sort(solver.mass), mass0)
+
+
+def test_verlet_dam_break_front_follows_martin_and_moyce():
+    history, solver = tanks.dam_break_front_history(a=0.2, dx=0.01, samples=35,
+                                                    integrator="verlet")
+    rms, shift = tanks.front_rms_error(history, max_shift=0.3)
+    print(f"dam break, Verlet: RMS {rms:.3f}, fitted shift {shift:+.2f}")
+    assert rms < 0.10
+    assert solver.escaped_total == 0
+    assert solver.stages_per_step == 1
+
+
+def test_unknown_integrator_is_refused():
+    with pytest.raises(ValueError, match="integrator must be one of"):
+        tanks.still_tank(width=0.4, depth=0.2, dx=0.02, integrator="rk4")
+    with pytest.raises(ValueError, match="verlet_euler_every must be >= 1"):
+        tanks.still_tank(width=0.4, depth=0.2, dx=0.02, integrator="verlet",
+                         verlet_euler_every=0)
+
+
+def test_scene_names_a_bad_integrator():
+    doc = {"numerics": {"dx": 0.02, "integrator": "leapfrog"},
+           "walls": [{"name": "tank", "vertices": [[0.0, 0.5], [0.0, 0.0], [0.5, 0.0],
+                                                   [0.5, 0.5]], "fluid_side": "left"}],
+           "fluid": [{"type": "fill", "name": "water", "level": 0.2}],
+           "run": {"end_time": 1.0}}
+    with pytest.raises(SceneError, match=r"numerics\.integrator.*leapfrog"):
+        scene_from_dict(doc)
+
+
+def test_verlet_resume_gives_the_same_force_series(tmp_path):
+    # the n-1 state and the last step travel in the checkpoint: bit for bit
+    import yaml
+
+    scene = composite_breakwater(d=0.326, H=0.12, T=1.3, dx=0.02, end_time=0.3)
+    path = tmp_path / "verlet.yaml"
+    write_scene(scene, path)
+    doc = yaml.safe_load(path.read_text())
+    doc["numerics"]["integrator"] = "verlet"
+    doc["physics"]["settle_time"] = 0.0
+    doc["run"]["checkpoint_interval"] = 0.1
+    path.write_text(yaml.safe_dump(doc))
+    full = FlumeRun(path, tmp_path / "full" / "forces.nc", progress=False).run()
+    cut = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
+    assert cut.run(stop_at=0.15) is None
+    resumed = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
+    assert resumed.restore()
+    assert not resumed.solver.verlet_restart  # goes on with the leapfrog, not an Euler step
+    resumed.run()
+    a = xr.open_dataset(full.forces_path, decode_timedelta=False)
+    b = xr.open_dataset(tmp_path / "cut" / "forces.nc", decode_timedelta=False)
+    assert np.array_equal(a.time.values, b.time.values)
+    assert np.array_equal(a.wall_force.values, b.wall_force.values)
+    assert np.array_equal(a.paddle_position.values, b.paddle_position.values)
+
+
+def test_study_config_chooses_the_integrator_of_every_case():
+    from sphflume.scene.breakwater import breakwater_from_config
+    from sphflume.study import validate_config
+
+    def config(**resolution):
+        return validate_config({"cases": [{"id": "d0.326_H0.12", "d": 0.326, "H": 0.12}],
+                                "analysis": {"window": [1.0, 2.0]},
+                                "resolution": {"dx": 0.05, "end_time": 2.0, **resolution}})
+
+    default = breakwater_from_config(config(), 0.326, 0.12, warn=False)
+    assert default.numerics.integrator == "predictor_corrector"
+    chosen = config(integrator="verlet")
+    assert breakwater_from_config(chosen, 0.326, 0.12, warn=False).numerics.integrator == "verlet"
