@@ -75,8 +75,10 @@ def run_one(out: Path, case: str, dx: float, cfl: float, coef: float, integrator
     data.setdefault("numerics", {}).update(cfl=cfl, sound_speed_coef=coef, integrator=integrator)
     scene.write_text(yaml.safe_dump(data, sort_keys=False))
     with open(where / "run.log", "w") as log:
-        subprocess.run(cli + ["run", str(scene), "-o", str(where / "forces.nc"), "--threads",
-                              "1", "--resume"], check=True, stdout=log, stderr=log)
+        done = subprocess.run(cli + ["run", str(scene), "-o", str(where / "forces.nc"),
+                                     "--threads", "1", "--resume"], stdout=log, stderr=log)
+    if done.returncode != 0:  # a run that stopped: failed_rows reads why from its log
+        return where
     with open(where / "analyse.log", "w") as log:
         subprocess.run(cli + ["analyse", str(where / "forces.nc"), "--config", CONFIG,
                               "--case", case, "-o", str(where / "out")], check=True,

@@ -201,6 +201,8 @@ class Solver:
         if params.verlet_euler_every < 1:
             raise ValueError(f"verlet_euler_every must be >= 1, got {params.verlet_euler_every!r}")
         self._verlet = params.integrator == "verlet"
+        # rows of _fluid the sort permutes: Verlet's n-1 rows only when they are used
+        self._sorted_rows = len(self.FLUID_FIELDS) - (0 if self._verlet else 3)
         #: the next Verlet step is an Euler step (no n-1 state yet, or one it does not know)
         self.verlet_restart = True
         self._dt_previous = 0.0
@@ -269,7 +271,8 @@ class Solver:
         if newly_out.any():
             self._escape(np.flatnonzero(newly_out), reason="left the domain")
         self.n_active = neighbours.counting_sort(self.cell, g.n_cells, self.order, self.cell_start)
-        neighbours.permute_rows(self.order, self._fluid, self._scratch_fluid)
+        rows = self._sorted_rows
+        neighbours.permute_rows(self.order, self._fluid[:rows], self._scratch_fluid[:rows])
         neighbours.permute_rows(self.order, self._ids, self._scratch_ids)
         self.active[:] = False
         self.active[: self.n_active] = True
