@@ -48,6 +48,8 @@ VARIANTS = ((0.2, 16.0, PC), (0.2001, 16.0, PC), (0.4, 16.0, PC), (0.4, 10.0, PC
             (0.2, 16.0, VERLET))
 REFERENCE = VARIANTS[0]
 TWIN = VARIANTS[1]
+#: the figure's range of changes, %; points beyond it are marked at its edge with their value
+Y_RANGE = (-100.0, 250.0)
 #: rate evaluations per step
 EVALUATIONS = {PC: 2, VERLET: 1}
 CONFIG = "config/config.yaml"
@@ -212,6 +214,12 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
                     mfc=line.get_color(), mec="k", ms=8,
                     label="Verlet, CFL 0.2" if case == cases[-1] else None)
         ax.axhline(0, color="k", lw=0.6)
+        ax.set_ylim(*Y_RANGE)
+        beyond = g[100 * g.error_vs_reference > Y_RANGE[1]]  # one impact can dominate a maximum
+        for _, row in beyond.iterrows():
+            ax.annotate(f"{row.case}\n{row.integrator}: {100 * row.error_vs_reference:+.0f} %",
+                        (row.speed_up, Y_RANGE[1]), xytext=(0, -18), textcoords="offset points",
+                        ha="center", fontsize=6, arrowprops=dict(arrowstyle="->", lw=0.6))
         ax.set_title(q, fontsize=9)
         ax.set_xlabel("speed-up (rate evaluations)")
     axes[0].set_ylabel("change vs CFL 0.2, coef 16 (%)")

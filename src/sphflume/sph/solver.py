@@ -1,4 +1,4 @@
-"""The SPH solver: state arrays, one predictor-corrector step, guards, and the run loop.
+"""The SPH solver: state arrays, one predictor-corrector or Verlet step, guards, and the run loop.
 
 The solver knows nothing about files or scenes: it takes fluid particles, wall particles and
 parameters, advances them, and calls back observers (probes, writers, progress) after each step.
