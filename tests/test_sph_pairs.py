@@ -30,16 +30,18 @@ def perturbed_tank():
     return solver
 
 
-def fluid_rates(kernel, solver, xsph_epsilon=0.5):
-    """Call a fluid-fluid kernel on the solver's state; returns its outputs by name."""
+def fluid_rates(kernel, solver, xsph_epsilon=0.5, precision=np.float64):
+    """Call a fluid-fluid kernel on the solver's state; returns its outputs by name. The pair
+    loop takes its working precision as an array of that dtype (the gather loop has none)."""
     prm, g = solver.params, solver.grid
     out = {name: np.zeros(solver.n) for name in OUTPUTS}
+    extra = () if kernel is gather_fluid_fluid_rates else (np.empty(0, dtype=precision),)
     kernel(solver.n_active, solver.x, solver.z, solver.u, solver.w, solver.rho, solver.c,
            solver.mass, solver.p_over_rho2, solver.volume, solver.txx_r2, solver.txz_r2,
            solver.tzz_r2, solver.cell, solver.cell_start, g.nx, g.nz, prm.smoothing_length,
            prm.laminar_viscosity, prm.artificial_alpha, xsph_epsilon, True,
            prm.density_diffusion, prm.ref_sound_speed, prm.rest_density, prm.gravity,
-           *out.values())
+           *out.values(), *extra)
     return out
 
 
@@ -53,6 +55,20 @@ def test_pair_loop_equals_gather_loop_to_round_off(perturbed_tank):
         assert scale > 0, f"{name} is zero everywhere: the test state does not exercise it"
         err = np.max(np.abs(pairs[name][:n] - ref)) / scale
         assert err < 1e-12, f"{name}: max difference {err:.2e} of its largest value"
+
+
+def test_float32_pair_loop_agrees_with_float64_to_its_precision(perturbed_tank):
+    # float32 has a relative step of 1.2e-7; a sum of about 20 pair terms, each a product of a
+    # few roundings, lands within a few 1e-7 of its largest value (measured 2.5e-7 to 6.9e-7
+    # on a 40k tank). Without the rho - rho0 offset the density diffusion's rho_b - rho_a
+    # lost digits and drho_dt was 7.7e-6 off; a wrong sign or term would be of order 1
+    n = perturbed_tank.n_active
+    double = fluid_rates(equations.fluid_fluid_rates, perturbed_tank)
+    single = fluid_rates(equations.fluid_fluid_rates, perturbed_tank, precision=np.float32)
+    for name in OUTPUTS:
+        ref = double[name][:n]
+        err = np.max(np.abs(single[name][:n] - ref)) / np.max(np.abs(ref))
+        assert err < 2e-6, f"{name}: float32 differs by {err:.2e} of its largest value"
 
 
 def test_pair_loop_is_independent_of_the_thread_count(perturbed_tank):

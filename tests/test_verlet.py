@@ -63,6 +63,8 @@ def test_verlet_dam_break_front_follows_martin_and_moyce():
 def test_unknown_integrator_is_refused():
     with pytest.raises(ValueError, match="integrator must be one of"):
         tanks.still_tank(width=0.4, depth=0.2, dx=0.02, integrator="rk4")
+    with pytest.raises(ValueError, match="pair_precision must be one of"):
+        tanks.still_tank(width=0.4, depth=0.2, dx=0.02, pair_precision="float16")
     with pytest.raises(ValueError, match="verlet_euler_every must be >= 1"):
         tanks.still_tank(width=0.4, depth=0.2, dx=0.02, integrator="verlet",
                          verlet_euler_every=0)

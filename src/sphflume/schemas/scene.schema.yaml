@@ -43,6 +43,11 @@ properties:
         default: predictor_corrector
         description: "time integration: predictor_corrector (Monaghan 1989, the paper) or verlet (one rate evaluation per step, an Euler step every verlet_euler_every steps; docs/scene.md)"
       verlet_euler_every: {type: integer, minimum: 1, default: 40, description: "Verlet: an Euler step every N steps (SPHysics 2D, DualSPHysics: 40)"}
+      pair_precision:
+        type: string
+        enum: [float64, float32]
+        default: float64
+        description: "arithmetic of the fluid-fluid pair terms (positions and r stay float64): float32 is faster, its rates agree with float64 to about 1e-6 of their largest values (docs/scene.md)"
       rest_density: {type: number, exclusiveMinimum: 0, default: 1000.0, description: rho0, kg/m^3}
       gravity: {type: number, exclusiveMinimum: 0, default: 9.81, description: g, m/s^2 (acts towards -z)}
       wall_clearance:

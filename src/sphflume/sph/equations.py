@@ -101,7 +101,7 @@ def fluid_fluid_rates(
     h, laminar_viscosity, artificial_alpha, xsph_epsilon, want_gradients,
     diffusion_delta, ref_sound_speed, rest_density, gravity,
     drho_dt, ax, az, pax, paz, m_xx_out, m_xz_out, m_zz_out, gamma_x, gamma_z,
-    dudx, dudz, dwdx, dwdz, xsph_u, xsph_w, visc_max,
+    dudx, dudz, dwdx, dwdz, xsph_u, xsph_w, visc_max, precision,
 ):
     """Fluid-fluid rates for the first n (active, cell-sorted) fluid particles.
 
@@ -114,38 +114,56 @@ def fluid_fluid_rates(
     The per-particle factors come from particle_terms. Kernel gradient (Johnson et al. 1996):
     grad_a W = F r_ab with F = 3/(2 pi h^3) (1/(2h) - 1/r).
 
+    ``precision``: an array whose dtype (float64 or float32) the pair terms and sums are
+    computed in (Numba compiles one version per dtype). Positions and r_ab are always float64
+    (a float32 position 4 m from the origin is good to 5e-7 m, 1e-4 of h at dx = 4 mm); in
+    float32 the densities are carried as rho - rho0, so that the difference rho_b - rho_a of
+    the density diffusion keeps its digits. The float64 version gives the same bits as the
+    float64-only code before it.
+
     Each unordered pair is evaluated once and its terms added to both particles (half the
     kernel evaluations of a gather loop): a particle of cell (cx, cz) meets the later particles
     of its own cell, cell cx+1 of its row and cells cx-1..cx+1 of the next row. Threads own
     vertical strips of STRIP_CELLS cells; strips of even index run in parallel, then the odd
     ones, so that no two threads ever add to the same particle.
     """
+    real = precision.dtype.type
     support2 = 4.0 * h * h
-    eta2 = 0.01 * h * h
-    four_nu = 4.0 * laminar_viscosity
-    grad_coef = 3.0 / (2.0 * math.pi * h * h * h)
-    half_inv_h = 0.5 / h
-    diffusion_coef = 2.0 * diffusion_delta * h * ref_sound_speed
-    hydrostatic_gradient = rest_density * gravity / (ref_sound_speed * ref_sound_speed)
-    w_coef = 3.0 / (2.0 * math.pi * h * h)
+    eta2 = real(0.01 * h * h)
+    four_nu = real(4.0 * laminar_viscosity)
+    grad_coef = real(3.0 / (2.0 * math.pi * h * h * h))
+    half_inv_h = real(0.5 / h)
+    diffusion_coef = real(2.0 * diffusion_delta * h * ref_sound_speed)
+    hydrostatic_gradient = real(rest_density * gravity / (ref_sound_speed * ref_sound_speed))
+    w_coef = real(3.0 / (2.0 * math.pi * h * h))
+    h_r = real(h)
+    alpha = real(artificial_alpha)
+    epsilon = real(xsph_epsilon)
+    one = real(1.0)
+    zero = real(0.0)
+    # densities are stored as rho - rho_offset: 0 in float64, rho0 in float32
+    rho_offset = rest_density if precision.itemsize < 8 else 0.0
+    two_offset = real(2.0 * rho_offset)
     # particle-major copies (one or two cache lines per particle instead of one per array:
     # a pair reads 12 values of b and adds 15 to it)
-    inp = np.empty((n, 12))
-    # a's sums: 16 per particle (two cache lines), 17 with XSPH (its two sums after the rest)
-    acc = np.zeros((n, 17 if xsph_epsilon > 0.0 else 16))
+    pos = np.empty((n, 2))
+    inp = np.empty((n, 10), dtype=precision.dtype)
+    # a's sums: 16 per particle (two cache lines in float64, one in float32), 17 with XSPH (its
+    # two sums after the rest)
+    acc = np.zeros((n, 17 if xsph_epsilon > 0.0 else 16), dtype=precision.dtype)
     for a in prange(n):
-        inp[a, 0] = x[a]
-        inp[a, 1] = z[a]
-        inp[a, 2] = u[a]
-        inp[a, 3] = w[a]
-        inp[a, 4] = rho[a]
-        inp[a, 5] = c[a]
-        inp[a, 6] = mass[a]
-        inp[a, 7] = p_over_rho2[a]
-        inp[a, 8] = volume[a]
-        inp[a, 9] = txx_r2[a]
-        inp[a, 10] = txz_r2[a]
-        inp[a, 11] = tzz_r2[a]
+        pos[a, 0] = x[a]
+        pos[a, 1] = z[a]
+        inp[a, 0] = u[a]
+        inp[a, 1] = w[a]
+        inp[a, 2] = rho[a] - rho_offset
+        inp[a, 3] = c[a]
+        inp[a, 4] = mass[a]
+        inp[a, 5] = p_over_rho2[a]
+        inp[a, 6] = volume[a]
+        inp[a, 7] = txx_r2[a]
+        inp[a, 8] = txz_r2[a]
+        inp[a, 9] = tzz_r2[a]
     n_strips = (nx + STRIP_CELLS - 1) // STRIP_CELLS
     # most candidates a particle can have (own cell + next cell + 3 cells of the next row): the
     # size of the per-strip list of a particle's neighbours within 2h
@@ -165,18 +183,18 @@ def fluid_fluid_rates(
                 for cx in range(cx_lo, cx_hi):
                     row_end, up_start, up_end = _later_cells(cell_start, cx, cz, nx, nz)
                     for a in range(cell_start[row + cx], cell_start[row + cx + 1]):
-                        xa = inp[a, 0]
-                        za = inp[a, 1]
-                        ua = inp[a, 2]
-                        wa = inp[a, 3]
-                        rhoa = inp[a, 4]
-                        ca = inp[a, 5]
-                        ma = inp[a, 6]
-                        vola = inp[a, 8]
-                        pa_term = inp[a, 7]
-                        txx_a = inp[a, 9]
-                        txz_a = inp[a, 10]
-                        tzz_a = inp[a, 11]
+                        xa = pos[a, 0]
+                        za = pos[a, 1]
+                        ua = inp[a, 0]
+                        wa = inp[a, 1]
+                        rhoa = inp[a, 2]
+                        ca = inp[a, 3]
+                        ma = inp[a, 4]
+                        vola = inp[a, 6]
+                        pa_term = inp[a, 5]
+                        txx_a = inp[a, 7]
+                        txz_a = inp[a, 8]
+                        tzz_a = inp[a, 9]
                         # a's own sums start from what earlier particles (as b) added
                         s_drho = acc[a, 0]
                         s_ax = acc[a, 1]
@@ -193,8 +211,8 @@ def fluid_fluid_rates(
                         g_wzz = acc[a, 12]
                         s_gmx = acc[a, 13]
                         s_gmz = acc[a, 14]
-                        s_xu = 0.0
-                        s_xw = 0.0
+                        s_xu = zero
+                        s_xw = zero
                         if xsph_epsilon > 0.0:
                             s_xu = acc[a, 15]
                             s_xw = acc[a, 16]
@@ -207,29 +225,31 @@ def fluid_fluid_rates(
                         for part in range(2):
                             b_start, b_end = (a + 1, row_end) if part == 0 else (up_start, up_end)
                             for b in range(np.uint64(b_start), np.uint64(b_end)):
-                                rx = xa - inp[b, 0]
-                                rz = za - inp[b, 1]
+                                rx = xa - pos[b, 0]
+                                rz = za - pos[b, 1]
                                 close[n_close] = b
                                 n_close += rx * rx + rz * rz < support2
                         for k in range(n_close):
                             b = close[k]
-                            rx = xa - inp[b, 0]
-                            rz = za - inp[b, 1]
-                            r2 = rx * rx + rz * rz
-                            inv_r = 1.0 / math.sqrt(r2)
+                            rx64 = xa - pos[b, 0]
+                            rz64 = za - pos[b, 1]
+                            rx = real(rx64)
+                            rz = real(rz64)
+                            r2 = real(rx64 * rx64 + rz64 * rz64)
+                            inv_r = one / math.sqrt(r2)
                             f = grad_coef * (half_inv_h - inv_r)
                             gx = f * rx
                             gz = f * rz
-                            vx = ua - inp[b, 2]
-                            vz = wa - inp[b, 3]
-                            mb = inp[b, 6]
-                            rho_sum = rhoa + inp[b, 4]
-                            volb = inp[b, 8]
+                            vx = ua - inp[b, 0]
+                            vz = wa - inp[b, 1]
+                            mb = inp[b, 4]
+                            rho_sum = two_offset + (rhoa + inp[b, 2])
+                            volb = inp[b, 6]
                             # continuity: v_ab . grad_a W is the same seen from b
                             vdotg = vx * gx + vz * gz
                             drho = vdotg
                             # pressure gradient (symmetric form), correction matrices M_a, M_b
-                            pab = pa_term + inp[b, 7]
+                            pab = pa_term + inp[b, 5]
                             s_px -= mb * pab * gx
                             s_pz -= mb * pab * gz
                             acc[b, 3] += ma * pab * gx
@@ -254,7 +274,7 @@ def fluid_fluid_rates(
                             lam = four_nu * (f * r2) * inv_dr
                             fx = lam * vx
                             fz = lam * vz
-                            mu = h * vr * rho_sum * inv_dr
+                            mu = h_r * vr * rho_sum * inv_dr
                             amu = abs(mu)
                             vmax = max(vmax, amu)
                             acc[b, 8] = max(acc[b, 8], amu)
@@ -262,15 +282,15 @@ def fluid_fluid_rates(
                                 # Monaghan (1992): Pi_ab = -alpha c_ab mu_ab / rho_ab for
                                 # approaching pairs (vr < 0), 0 otherwise; written without a
                                 # branch (its sign is random from pair to pair)
-                                pi_ab = -artificial_alpha * (ca + inp[b, 5]) * min(mu, 0.0) \
+                                pi_ab = -alpha * (ca + inp[b, 3]) * min(mu, zero) \
                                     * denom * inv_dr
                                 fx -= pi_ab * gx
                                 fz -= pi_ab * gz
                             if want_gradients:
                                 # SPS stress divergence with the stresses of the previous stage
-                                sxx = txx_a + inp[b, 9]
-                                sxz = txz_a + inp[b, 10]
-                                szz = tzz_a + inp[b, 11]
+                                sxx = txx_a + inp[b, 7]
+                                sxz = txz_a + inp[b, 8]
+                                szz = tzz_a + inp[b, 9]
                                 fx += sxx * gx + sxz * gz
                                 fz += sxz * gx + szz * gz
                                 gvxx = vx * gx
@@ -292,7 +312,7 @@ def fluid_fluid_rates(
                             if diffusion_delta > 0.0:
                                 # delta-SPH, hydrostatic part removed (antisymmetric in a, b;
                                 # r^2 + eta^2 in the denominator: bounded for close pairs)
-                                drho_dyn = inp[b, 4] - rhoa - hydrostatic_gradient * rz
+                                drho_dyn = inp[b, 2] - rhoa - hydrostatic_gradient * rz
                                 diff = diffusion_coef * f * drho_dyn * r2 / denom
                                 s_drho += mb * drho - volb * diff
                                 acc[b, 0] += ma * drho + vola * diff
@@ -300,12 +320,12 @@ def fluid_fluid_rates(
                                 s_drho += mb * drho
                                 acc[b, 0] += ma * drho
                             if xsph_epsilon > 0.0:
-                                q = math.sqrt(r2) / h
-                                wab = 2.0 * w_coef * (0.25 * q * q - q + 1.0) / rho_sum
-                                s_xu -= xsph_epsilon * mb * wab * vx
-                                s_xw -= xsph_epsilon * mb * wab * vz
-                                acc[b, 15] += xsph_epsilon * ma * wab * vx
-                                acc[b, 16] += xsph_epsilon * ma * wab * vz
+                                q = math.sqrt(r2) / h_r
+                                wab = real(2.0) * w_coef * (real(0.25) * q * q - q + one) / rho_sum
+                                s_xu -= epsilon * mb * wab * vx
+                                s_xw -= epsilon * mb * wab * vz
+                                acc[b, 15] += epsilon * ma * wab * vx
+                                acc[b, 16] += epsilon * ma * wab * vz
                         acc[a, 0] = s_drho
                         acc[a, 1] = s_ax
                         acc[a, 2] = s_az

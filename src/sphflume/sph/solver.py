@@ -73,6 +73,9 @@ class SolverParams:
     #: evaluation per step; integrator.verlet_step)
     integrator: str = "predictor_corrector"
     verlet_euler_every: int = 40        #: Verlet: an Euler step every N steps (SPHysics 2D: 40)
+    #: arithmetic of the fluid-fluid pair terms: "float64" or "float32" (positions and r_ab
+    #: stay float64; equations.fluid_fluid_rates)
+    pair_precision: str = "float64"
     shepard_region: tuple[float, float, float, float] = (-math.inf, math.inf, -math.inf, math.inf)
     max_escaped: int = 0                #: escapes tolerated before the run stops (-1: any number)
     dt_collapse_ratio: float = 1.0e-3   #: stop when dt < ratio * initial acoustic dt
@@ -104,6 +107,8 @@ class SolverParams:
 
 #: time integration schemes of SolverParams.integrator
 INTEGRATORS = ("predictor_corrector", "verlet")
+#: working precisions of the pair loop (SolverParams.pair_precision)
+PAIR_PRECISIONS = {"float64": np.float64, "float32": np.float32}
 
 
 class WallMotion(Protocol):
@@ -198,6 +203,11 @@ class Solver:
         self._shift_surface_limit = SHIFT_SURFACE_FRACTION * surface_truncation
         if params.integrator not in INTEGRATORS:
             raise ValueError(f"integrator must be one of {INTEGRATORS}, got {params.integrator!r}")
+        if params.pair_precision not in PAIR_PRECISIONS:
+            raise ValueError(f"pair_precision must be one of {tuple(PAIR_PRECISIONS)}, got "
+                             f"{params.pair_precision!r}")
+        # its dtype selects the compiled version of the pair loop
+        self._pair_precision = np.empty(0, dtype=PAIR_PRECISIONS[params.pair_precision])
         if params.verlet_euler_every < 1:
             raise ValueError(f"verlet_euler_every must be >= 1, got {params.verlet_euler_every!r}")
         self._verlet = params.integrator == "verlet"
@@ -339,7 +349,7 @@ class Solver:
             prm.density_diffusion, c0, prm.rest_density, prm.gravity,
             self.drho_dt, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz, self.m_zz,
             self.gamma_x, self.gamma_z, self.dudx, self.dudz, self.dwdx, self.dwdz,
-            self.xsph_u, self.xsph_w, self.visc_max)
+            self.xsph_u, self.xsph_w, self.visc_max, self._pair_precision)
         equations.fluid_wall_forces(
             n, self.x, self.z, self.u, self.w, self.rho, self.p, self.c,
             self.wall_x, self.wall_z, self.wall_u, self.wall_w, self.walls.normal_x,
