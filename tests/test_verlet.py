@@ -50,11 +50,14 @@ def test_verlet_still_tank_stays_at_rest():
     assert np.array_equal(np.sort(solver.mass), mass0)
 
 
-def test_verlet_dam_break_front_follows_martin_and_moyce():
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+def test_verlet_dam_break_front_follows_martin_and_moyce(precision):
+    # measured: RMS 0.013, shift -0.28 in both precisions (the predictor-corrector: the same)
     history, solver = tanks.dam_break_front_history(a=0.2, dx=0.01, samples=35,
-                                                    integrator="verlet")
+                                                    integrator="verlet",
+                                                    pair_precision=precision)
     rms, shift = tanks.front_rms_error(history, max_shift=0.3)
-    print(f"dam break, Verlet: RMS {rms:.3f}, fitted shift {shift:+.2f}")
+    print(f"dam break, Verlet, {precision} pairs: RMS {rms:.3f}, fitted shift {shift:+.2f}")
     assert rms < 0.10
     assert solver.escaped_total == 0
     assert solver.stages_per_step == 1

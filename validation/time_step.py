@@ -15,7 +15,7 @@ wave against the run at CFL 0.2, coef 16 (the default, the paper's):
 Variants: (CFL, coef) = (0.2, 16) reference, (0.2001, 16) its noise twin (a step 0.05 %
 longer: what differs from the reference is chaos, not the time step), (0.4, 16), (0.4, 10),
 all predictor-corrector, and (0.2, 16) with the Verlet integrator (the same steps, one rate
-evaluation each instead of two). The speed-up counts rate evaluations (particle-steps times
+evaluation each instead of two), in float64 and with the pair loop in float32. The speed-up counts rate evaluations (particle-steps times
 evaluations per step); wall times of runs side by side are noisy. Writes, under --out
 (default validation/out/time_step), one directory per run (scene.yaml, forces.nc, out/) and
 time_step.csv, time_step.md and time_step.png/pdf. Differences of the force statistics below
@@ -41,11 +41,12 @@ import yaml
 from sphflume.analysis.convergence import QUANTITIES, UNITS, run_quantities
 
 PC, VERLET = "predictor_corrector", "verlet"
-#: (CFL, coef, integrator); CFL 0.2001 is the reference's twin: a 0.05 % longer step, no
-#: systematic change, so its difference from the reference is the sampling noise of the
-#: statistics
-VARIANTS = ((0.2, 16.0, PC), (0.2001, 16.0, PC), (0.4, 16.0, PC), (0.4, 10.0, PC),
-            (0.2, 16.0, VERLET))
+F64, F32 = "float64", "float32"
+#: (CFL, coef, integrator, pair precision); CFL 0.2001 is the reference's twin: a 0.05 %
+#: longer step, no systematic change, so its difference from the reference is the sampling
+#: noise of the statistics
+VARIANTS = ((0.2, 16.0, PC, F64), (0.2001, 16.0, PC, F64), (0.4, 16.0, PC, F64),
+            (0.4, 10.0, PC, F64), (0.2, 16.0, VERLET, F64), (0.2, 16.0, VERLET, F32))
 REFERENCE = VARIANTS[0]
 TWIN = VARIANTS[1]
 #: the figure's range of changes, %; points beyond it are marked at its edge with their value
@@ -55,16 +56,18 @@ EVALUATIONS = {PC: 2, VERLET: 1}
 CONFIG = "config/config.yaml"
 
 
-def run_dir(out: Path, case: str, dx: float, cfl: float, coef: float, integrator: str) -> Path:
-    suffix = "" if integrator == PC else f"_{integrator}"
+def run_dir(out: Path, case: str, dx: float, cfl: float, coef: float, integrator: str,
+            precision: str) -> Path:
+    suffix = ("" if integrator == PC else f"_{integrator}") + ("" if precision == F64 else
+                                                              f"_{precision}")
     return out / f"{case}_dx{dx:g}_cfl{cfl:g}_c{coef:g}{suffix}"
 
 
 def run_one(out: Path, case: str, dx: float, cfl: float, coef: float, integrator: str,
-            end_time: float) -> Path:
+            precision: str, end_time: float) -> Path:
     """Scene, run and analysis of one variant through the command line (as a user would)."""
     d, H = (float(v[1:]) for v in case.split("_"))
-    where = run_dir(out, case, dx, cfl, coef, integrator)
+    where = run_dir(out, case, dx, cfl, coef, integrator, precision)
     where.mkdir(parents=True, exist_ok=True)
     if (where / "out" / "summary.json").exists():
         return where
@@ -74,7 +77,8 @@ def run_one(out: Path, case: str, dx: float, cfl: float, coef: float, integrator
                           f"{dx:g}", "--end-time", f"{end_time:g}", "--config", CONFIG,
                           "-o", str(scene)], check=True)
     data = yaml.safe_load(scene.read_text())
-    data.setdefault("numerics", {}).update(cfl=cfl, sound_speed_coef=coef, integrator=integrator)
+    data.setdefault("numerics", {}).update(cfl=cfl, sound_speed_coef=coef, integrator=integrator,
+                                           pair_precision=precision)
     scene.write_text(yaml.safe_dump(data, sort_keys=False))
     with open(where / "run.log", "w") as log:
         done = subprocess.run(cli + ["run", str(scene), "-o", str(where / "forces.nc"),
@@ -108,6 +112,7 @@ def failed_rows(where: Path) -> list[dict]:
             "cfl": float(data["numerics"]["cfl"]),
             "sound_speed_coef": float(data["numerics"]["sound_speed_coef"]),
             "integrator": data["numerics"].get("integrator", PC),
+            "pair_precision": data["numerics"].get("pair_precision", F64),
             "status": "stopped: " + why[0]}
     return [{**base, "quantity": q, "unit": UNITS[q], "value": np.nan} for q in QUANTITIES]
 
@@ -124,6 +129,7 @@ def table(out: Path) -> pd.DataFrame:
         integrator = data.get("integrator", PC)
         base = {"case": s["case"]["id"], "dx_m": run["dx_m"], "cfl": float(data["cfl"]),
                 "sound_speed_coef": float(data["sound_speed_coef"]), "integrator": integrator,
+                "pair_precision": data.get("pair_precision", F64),
                 "n_fluid": run["n_fluid"], "steps": run["steps"],
                 "particle_steps": run["n_fluid"] * run["steps"],
                 "evaluations": run["n_fluid"] * run["steps"] * EVALUATIONS[integrator],
@@ -148,36 +154,38 @@ def table(out: Path) -> pd.DataFrame:
     order = {q: i for i, q in enumerate(QUANTITIES)}
     rank = {v: i for i, v in enumerate(VARIANTS)}
     df["_q"] = df.quantity.map(order)
-    df["_v"] = [rank.get((a, b, c), len(rank))
-                for a, b, c in zip(df.cfl, df.sound_speed_coef, df.integrator)]
+    df["_v"] = [rank.get(v, len(rank)) for v in
+                zip(df.cfl, df.sound_speed_coef, df.integrator, df.pair_precision)]
     df = df.sort_values(["case", "dx_m", "_v", "_q"])
     return df.drop(columns=["_q", "_v"]).reset_index(drop=True)
 
 
 def _is(df: pd.DataFrame, variant) -> pd.Series:
-    """Rows of one (CFL, coef, integrator) variant."""
-    cfl, coef, integrator = variant
+    """Rows of one (CFL, coef, integrator, precision) variant."""
+    cfl, coef, integrator, precision = variant
     return (np.isclose(df.cfl, cfl) & np.isclose(df.sound_speed_coef, coef)
-            & (df.integrator == integrator))
+            & (df.integrator == integrator) & (df.pair_precision == precision))
 
 
 def markdown(df: pd.DataFrame) -> str:
     lines = ["| case | dx (m) | integrator | CFL | coef | steps | speed-up | wall ratio | escaped | "
              + " | ".join(QUANTITIES) + " |", "|" + "---|" * (9 + len(QUANTITIES))]
-    for (case, dx, integrator, cfl, coef), g in df.groupby(
-            ["case", "dx_m", "integrator", "cfl", "sound_speed_coef"], sort=False):
+    for (case, dx, integrator, precision, cfl, coef), g in df.groupby(
+            ["case", "dx_m", "integrator", "pair_precision", "cfl", "sound_speed_coef"],
+            sort=False):
         by_q = g.set_index("quantity")
         cells = []
         for q in QUANTITIES:
             v, e = by_q.value.get(q, np.nan), by_q.error_vs_reference.get(q, np.nan)
             if not np.isfinite(v):
                 cells.append("–")
-            elif (cfl, coef, integrator) == REFERENCE:
+            elif (cfl, coef, integrator, precision) == REFERENCE:
                 cells.append(f"{v:.3g}")
             else:
                 cells.append(f"{v:.3g} ({100 * e:+.0f} %)")
         row = g.iloc[0]
-        label = "PC" if integrator == PC else integrator
+        label = ("PC" if integrator == PC else integrator) + (
+            "" if precision == F64 else f", {precision}")
         if row.status != "ok":
             lines.append(f"| {case} | {dx:g} | {label} | {cfl:g} | {coef:g} | – | – | – | – | "
                          f"{row.status} |" + " |" * (len(QUANTITIES) - 1))
@@ -200,9 +208,10 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
     for ax, q in zip(axes, quantities):
         g = df[df.quantity == q]
         twin = _is(g, TWIN)
-        verlet = g.integrator == VERLET
+        verlet = (g.integrator == VERLET) & (g.pair_precision == F64)
+        single = g.pair_precision == F32
         for case in cases:
-            c = g[(g.case == case) & ~twin & ~verlet].sort_values("speed_up")
+            c = g[(g.case == case) & ~twin & ~verlet & ~single].sort_values("speed_up")
             line, = ax.plot(c.speed_up, 100 * c.error_vs_reference, marker=markers[case],
                             label=case)
             t = g[(g.case == case) & twin]
@@ -213,6 +222,10 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
             ax.plot(v.speed_up, 100 * v.error_vs_reference, ls="none", marker=markers[case],
                     mfc=line.get_color(), mec="k", ms=8,
                     label="Verlet, CFL 0.2" if case == cases[-1] else None)
+            f = g[(g.case == case) & single]
+            ax.plot(f.speed_up, 100 * f.error_vs_reference, ls="none", marker="x",
+                    color=line.get_color(), ms=7,
+                    label="Verlet, float32 pairs" if case == cases[-1] else None)
         ax.axhline(0, color="k", lw=0.6)
         ax.set_ylim(*Y_RANGE)
         beyond = g[100 * g.error_vs_reference > Y_RANGE[1]]  # one impact can dominate a maximum
@@ -250,9 +263,8 @@ def main(argv=None) -> int:
     if args.run:
         os.environ.setdefault("NUMBA_CACHE_DIR", str(Path(".numba_cache").resolve()))
         with ThreadPoolExecutor(args.jobs) as pool:
-            futures = [pool.submit(run_one, args.out, case, args.dx, cfl, coef, integrator,
-                                   args.end_time)
-                       for case in args.cases for cfl, coef, integrator in args.variants]
+            futures = [pool.submit(run_one, args.out, case, args.dx, *variant, args.end_time)
+                       for case in args.cases for variant in args.variants]
             for f in futures:
                 print(f"done: {f.result()}", flush=True)
     df = table(args.out)
