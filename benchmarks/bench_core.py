@@ -5,7 +5,7 @@ ns per particle-step, core-ns per neighbour interaction (ordered fluid pairs wit
 rate evaluation: two per step with the predictor-corrector, one with Verlet), threads, compile
 time (first call, separately) and peak memory (RSS).
 Usage: python benchmarks/bench_core.py [--sizes 10000 40000 160000] [--steps 200] [--threads N]
-       [--integrator predictor_corrector|verlet]
+       [--integrator predictor_corrector|verlet] [--pair-precision float64|float32]
 """
 from __future__ import annotations
 
@@ -16,15 +16,16 @@ import time
 
 import numba
 
-from sphflume.sph.solver import INTEGRATORS
+from sphflume.sph.solver import INTEGRATORS, PAIR_PRECISIONS
 from sphflume.validation.tanks import still_tank
 
 
-def tank_for(n_particles: int, depth: float = 0.4, integrator: str = "predictor_corrector"):
-    """Tank 2.5 x depth wide with about n_particles at dx chosen accordingly."""
+def tank_for(n_particles: int, depth: float = 0.4, **params):
+    """Tank 2.5 x depth wide with about n_particles at dx chosen accordingly; ``params`` are
+    SolverParams fields (integrator, pair_precision)."""
     width = 2.5 * depth
     dx = math.sqrt(width * depth / n_particles)
-    return still_tank(width=width, depth=depth, dx=dx, integrator=integrator), dx
+    return still_tank(width=width, depth=depth, dx=dx, **params), dx
 
 
 def main(argv=None):
@@ -33,19 +34,22 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--integrator", choices=INTEGRATORS, default="predictor_corrector")
+    ap.add_argument("--pair-precision", choices=tuple(PAIR_PRECISIONS), default="float64")
     args = ap.parse_args(argv)
     if args.threads:
         numba.set_num_threads(args.threads)
     threads = numba.get_num_threads()
     t0 = time.perf_counter()
-    small, _ = tank_for(500, integrator=args.integrator)
+    params = dict(integrator=args.integrator, pair_precision=args.pair_precision)
+    small, _ = tank_for(500, **params)
     small.run(small.time + 10 * small.dt)
     compile_s = time.perf_counter() - t0
-    print(f"integrator {args.integrator}; threads {threads}; first call (compile or cache load) {compile_s:.1f} s")
+    print(f"integrator {args.integrator}, pairs in {args.pair_precision}; threads {threads}; "
+          f"first call (compile or cache load) {compile_s:.1f} s")
     print(f"{'particles':>10} {'dx_mm':>6} {'neigh':>6} {'steps':>6} {'wall_s':>7} "
           f"{'Mps/s':>7} {'ns/ps':>7} {'core-ns/int':>11} {'peakMB':>7}")
     for n in args.sizes:
-        solver, dx = tank_for(n, integrator=args.integrator)
+        solver, dx = tank_for(n, **params)
         solver.run(solver.time + 5 * solver.dt)  # warm
         pairs = solver.neighbour_pairs()
         steps0 = solver.stats.steps

@@ -238,8 +238,9 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
     axes[0].set_ylabel("change vs CFL 0.2, coef 16 (%)")
     axes[-1].legend(fontsize=7)
     fig.suptitle("Time step: CFL 0.2 → 0.4 (×2), then coef 16 → 10 (×1.6); hollow: the "
-                 "reference's noise twin; black-edged: Verlet (×2); runs that stopped are in "
-                 "the table only", fontsize=9)
+                 "reference's noise twin; black-edged: Verlet (×2); ×: Verlet with float32 pairs "
+                 "(its gain is in the wall time, not here); runs that stopped are in the table "
+                 "only", fontsize=9)
     fig.tight_layout()
     for ext in ("png", "pdf"):
         fig.savefig(f"{stem}.{ext}", dpi=150)
