@@ -270,7 +270,7 @@ def fluid_fluid_rates(
                             # Morris laminar viscosity (v_ab antisymmetric)
                             vr = vx * rx + vz * rz
                             denom = r2 + eta2
-                            inv_dr = 1.0 / (denom * rho_sum)
+                            inv_dr = one / (denom * rho_sum)
                             lam = four_nu * (f * r2) * inv_dr
                             fx = lam * vx
                             fz = lam * vz
