@@ -6,6 +6,7 @@ same still tank is stepped alternately with 1 and 2 Numba threads (the order swa
 round), and each round's ratio is kept: prints the median ms per step for each thread count,
 the median (min, max) of the per-round speed-up and the parallel efficiency (speed-up / 2).
 Usage: python benchmarks/bench_threads.py [--sizes 10000 40000 160000] [--rounds 9] [--steps 8]
+       [--integrator predictor_corrector|verlet]
 """
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ import time
 import numba
 import numpy as np
 
+from sphflume.sph.solver import INTEGRATORS
 from sphflume.validation.tanks import still_tank
 
 
@@ -24,6 +26,7 @@ def main(argv=None):
     ap.add_argument("--sizes", type=int, nargs="+", default=[10_000, 40_000, 160_000])
     ap.add_argument("--rounds", type=int, default=9)
     ap.add_argument("--steps", type=int, default=8, help="steps per timing")
+    ap.add_argument("--integrator", choices=INTEGRATORS, default="predictor_corrector")
     args = ap.parse_args(argv)
     if numba.config.NUMBA_NUM_THREADS < 2:
         raise SystemExit("needs at least 2 Numba threads (NUMBA_NUM_THREADS)")
@@ -32,7 +35,8 @@ def main(argv=None):
     for n in args.sizes:
         depth = 0.4
         width = 2.5 * depth
-        solver = still_tank(width=width, depth=depth, dx=math.sqrt(width * depth / n))
+        solver = still_tank(width=width, depth=depth, dx=math.sqrt(width * depth / n),
+                            integrator=args.integrator)
         for threads in (1, 2):  # compile and warm both
             numba.set_num_threads(threads)
             solver.run(solver.time + 5 * solver.dt)
