@@ -196,21 +196,25 @@ def test_split_daughters_are_in_the_fluid_and_the_snapshot_ids(tmp_path):
 
 
 # --------------------------------------------------------------------- checkpoint / resume
-def _flume_with_refinement(tmp_path, split_time, end_time=0.3, checkpoint=0.1):
+def _flume_with_refinement(tmp_path, split_time, end_time=0.3, checkpoint=0.1,
+                           integrator="predictor_corrector"):
     doc = scene_to_dict(flat_flume(0.2, 0.04, 1.0, 0.04, length=1.2, end_time=end_time,
                                    warn=False))
     doc["refinement"] = {"split_time": split_time, "daughters": 4}
     doc["physics"]["settle_time"] = 0.0
     doc["run"]["checkpoint_interval"] = checkpoint
+    doc["numerics"]["integrator"] = integrator
     scene = scene_from_dict(doc, warn=False)
     return write_scene(scene, tmp_path / "flume.yaml")
 
 
-@pytest.mark.parametrize("split_time, stop_at, refined", [(0.15, 0.15, True),
-                                                          (0.15, 0.05, False)],
-                         ids=["checkpoint-after-split", "checkpoint-before-split"])
-def test_resume_across_the_split_gives_the_same_series(tmp_path, split_time, stop_at, refined):
-    path = _flume_with_refinement(tmp_path, split_time)
+@pytest.mark.parametrize("split_time, stop_at, refined, integrator", [
+    (0.15, 0.15, True, "predictor_corrector"), (0.15, 0.05, False, "predictor_corrector"),
+    (0.15, 0.15, True, "verlet")],  # Verlet's n-1 state and last step cross the split too
+    ids=["checkpoint-after-split", "checkpoint-before-split", "checkpoint-after-split-verlet"])
+def test_resume_across_the_split_gives_the_same_series(tmp_path, split_time, stop_at, refined,
+                                                       integrator):
+    path = _flume_with_refinement(tmp_path, split_time, integrator=integrator)
     full = FlumeRun(path, tmp_path / "full" / "forces.nc", progress=False).run()
     cut = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
     assert cut.run(stop_at=stop_at) is None
@@ -220,6 +224,7 @@ def test_resume_across_the_split_gives_the_same_series(tmp_path, split_time, sto
     assert resumed.refined == cut.refined
     if resumed.refined:  # a checkpoint after the split resumes at the fine resolution
         assert resumed.solver.params.dx == 0.02 and resumed.solver.n == cut.solver.n
+    assert resumed.solver.params.integrator == integrator
     resumed.run()
     a = xr.open_dataset(full.forces_path, decode_timedelta=False)
     b = xr.open_dataset(tmp_path / "cut" / "forces.nc", decode_timedelta=False)
