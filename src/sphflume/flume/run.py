@@ -235,7 +235,7 @@ class FlumeRun:
         s = self.solver
         meta = {"time": s.time, "step": s.step_count, "dt": s.dt,
                 "escaped_total": s.escaped_total, "stat_steps": s.stats.steps,
-                "verlet_restart": s.verlet_restart, "dt_previous": s._dt_previous,
+                "verlet_restart": s.verlet_restart, "dt_previous": s.dt_previous,
                 "wall_seconds": self.wall_seconds_before + s.stats.compute_seconds,
                 "paddle": self.paddle.to_dict() if self.paddle is not None else None,
                 "eta_paddle": self.eta_paddle, "paddle_datum": self.paddle_datum, "scene": str(self.scene_path)}
@@ -260,7 +260,7 @@ class FlumeRun:
         s.time, s.step_count, s.dt = float(meta["time"]), int(meta["step"]), float(meta["dt"])
         s.escaped_total = int(meta["escaped_total"])
         s.verlet_restart = bool(meta.get("verlet_restart", True))
-        s._dt_previous = float(meta.get("dt_previous", 0.0))
+        s.dt_previous = float(meta.get("dt_previous", 0.0))
         self._gauge_reading = None  # the state was replaced in place
         s.stats.steps = int(meta["stat_steps"])
         self.wall_seconds_before = float(meta["wall_seconds"])

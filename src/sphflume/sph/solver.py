@@ -215,7 +215,7 @@ class Solver:
         self._sorted_rows = len(self.FLUID_FIELDS) - (0 if self._verlet else 3)
         #: the next Verlet step is an Euler step (no n-1 state yet, or one it does not know)
         self.verlet_restart = True
-        self._dt_previous = 0.0
+        self.dt_previous = 0.0  # Verlet: the last step taken (s), for dt_{n-1} + dt_n
         if params.particle_shifting < 0.0:
             raise ValueError(f"particle_shifting must be >= 0, got {params.particle_shifting!r}")
         self._wall_ghost_weight = (walls.ghost_weight.astype(np.float64) if params.wall_ghost_terms
@@ -452,10 +452,10 @@ class Solver:
         adv_u, adv_w = self._rates()
         euler = (self.verlet_restart or filtered
                  or self.step_count % prm.verlet_euler_every == 0)
-        integrator.verlet_step(self.n_active, dt, self._dt_previous, euler, self.x, self.z,
+        integrator.verlet_step(self.n_active, dt, self.dt_previous, euler, self.x, self.z,
                                self.u, self.w, self.rho, self.u_previous, self.w_previous,
                                self.rho_previous, adv_u, adv_w, self.ax, self.az, self.drho_dt)
-        self._dt_previous = dt
+        self.dt_previous = dt
         self.verlet_restart = False
 
     @property
