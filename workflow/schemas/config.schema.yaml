@@ -66,7 +66,7 @@ properties:
         type: string
         enum: [predictor_corrector, verlet]
         default: predictor_corrector
-        description: "time integration of every case (the scene's numerics.integrator): predictor_corrector (the paper) or verlet (one rate evaluation per step: about half the cost; README, Time step)"
+        description: "time integration of every case (the scene's numerics.integrator): predictor_corrector (the paper) or verlet (one rate evaluation per step: about half the cost; README, Time step and integrator)"
   analysis:
     type: object
     additionalProperties: false
