@@ -119,3 +119,20 @@ def test_particle_count_drift_is_detected(small_tank):
     solver.active[5] = False  # a particle switched off without being counted as escaped
     with pytest.raises(SimulationError, match="particle count drift"):
         solver.step()
+
+
+def test_an_escape_under_the_limit_is_logged_with_its_reason(tmp_path, small_tank):
+    # the run goes on (limit: 0.1 % of the particles, at least 1), but says what escaped
+    from sphflume.flume.run import FlumeRun
+
+    path = write_scene(dataclasses.replace(
+        small_tank, run=dataclasses.replace(small_tank.run, end_time=0.02)), tmp_path / "t.yaml")
+    messages = []
+    job = FlumeRun(path, tmp_path / "forces.nc", progress=False, log=messages.append)
+    particle = int(job.solver.particle_id[0])
+    job.solver.x[0] = 100.0  # out of the domain: excluded at the next sort
+    job.run()
+    lines = [m for m in messages if "escaped in all" in m]
+    assert len(lines) == 1, messages
+    assert re.search(rf"step 0: 1 fluid particle\(s\) left the domain: #{particle} at \(100, "
+                     r".*; 1 escaped in all \(limit 1\)", lines[0]), lines[0]

@@ -132,6 +132,7 @@ class FlumeRun:
         top_row = self.solver.z[: self.solver.n] > self.scene.water_level - dx
         self.surface_length = float(np.count_nonzero(top_row) * dx)
         self.pair_samples = []
+        self._escapes_reported = 0  # entries of solver.escape_log already logged
         self.wall_seconds_before = 0.0
         self.progress = Progress(run.end_time) if progress else None
         self.log = log
@@ -307,6 +308,8 @@ class FlumeRun:
                 s.dt = end - s.time
             split_due = self._split_due(s)
             s.step()
+            if len(s.escape_log) > self._escapes_reported:
+                self._report_escapes(s)
             if self.paddle is not None:
                 self.paddle.update(t_old, s.time - t_old, self.eta_paddle)
             if s.step_count % _PAIR_SAMPLE_EVERY == 1:
@@ -324,6 +327,20 @@ class FlumeRun:
         if self.progress:
             self.progress.update(s, force=True)
         return self.finish()
+
+    def _report_escapes(self, s):
+        """One log line per escape the solver recorded since the last report (an escape under
+        the limit is tolerated, never silent)."""
+        limit = s.params.max_escaped
+        for event in s.escape_log[self._escapes_reported:]:
+            where = ", ".join(f"#{i} at ({x:.4g}, {z:.4g})" for i, x, z in
+                              zip(event["particles"][:5], event["x"][:5], event["z"][:5]))
+            if self.log:
+                self.log(f"t = {event['time']:.6g} s, step {event['step']}: "
+                         f"{len(event['particles'])} fluid particle(s) {event['reason']}: "
+                         f"{where}; {s.escaped_total} escaped in all "
+                         f"(limit {'none' if limit < 0 else limit})")
+        self._escapes_reported = len(s.escape_log)
 
     # ------------------------------------------------------------------ refinement
     def _split_due(self, s) -> bool:
@@ -369,6 +386,7 @@ class FlumeRun:
         self.refine_info = info
         self.refined = True
         self.solver = fine
+        self._escapes_reported = 0  # the fine solver keeps its own escape log
         if self.log:
             self.log(f"split {info['n_coarse'] - info['dropped']} particles into {k} at t = "
                      f"{fine.time:.6g} s: dx {info['dx_coarse']:g} -> {info['dx_fine']:.6g} m, "
@@ -393,6 +411,7 @@ class FlumeRun:
                            coarse.time)
         fine.stats = coarse.stats
         self.solver = fine
+        self._escapes_reported = 0
         self.refined = True
         self.refine_info = dict(info)
         self.snapshot_ids = np.asarray(arrays["run.snapshot_ids"], dtype=np.int64)

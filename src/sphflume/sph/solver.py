@@ -244,6 +244,9 @@ class Solver:
         self._shepard_out = np.zeros(n)
         self._near_wall = np.zeros(n, dtype=np.uint8)  # a wall particle within 2h
         self.escaped_total = 0
+        #: every escape, in order: dicts of time, step, reason, particles (ids), x, z (callers
+        #: report them; the solver only stops past params.max_escaped)
+        self.escape_log: list[dict] = []
         self.observers: list[Callable[["Solver"], None]] = []
         self._dt_floor = params.dt_collapse_ratio * params.cfl * h / params.ref_sound_speed
         self._check_inside_domain_at_start()
@@ -300,6 +303,9 @@ class Solver:
         self.u_previous[idx] = 0.0
         self.w_previous[idx] = 0.0
         self.escaped_total += int(idx.size)
+        self.escape_log.append({"time": self.time, "step": self.step_count, "reason": reason,
+                                "particles": self.particle_id[idx].tolist(),
+                                "x": self.x[idx].tolist(), "z": self.z[idx].tolist()})
         limit = self.params.max_escaped
         if limit >= 0 and self.escaped_total > limit:
             pts = ", ".join(f"#{int(self.particle_id[i])} at ({self.x[i]:.4g}, {self.z[i]:.4g})"
