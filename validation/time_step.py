@@ -15,7 +15,8 @@ wave against the run at CFL 0.2, coef 16 (the default, the paper's):
 Variants: (CFL, coef) = (0.2, 16) reference, (0.2001, 16) its noise twin (a step 0.05 %
 longer: what differs from the reference is chaos, not the time step), (0.4, 16), (0.4, 10),
 all predictor-corrector, and (0.2, 16) with the Verlet integrator (the same steps, one rate
-evaluation each instead of two), in float64 and with the pair loop in float32. The speed-up counts rate evaluations (particle-steps times
+evaluation each instead of two), in float64 and with the pair loop in float32, and Verlet
+at CFL 0.3. The speed-up counts rate evaluations (particle-steps times
 evaluations per step); wall times of runs side by side are noisy. Writes, under --out
 (default validation/out/time_step), one directory per run (scene.yaml, forces.nc, out/) and
 time_step.csv, time_step.md and time_step.png/pdf. Differences of the force statistics below
@@ -46,7 +47,8 @@ F64, F32 = "float64", "float32"
 #: longer step, no systematic change, so its difference from the reference is the sampling
 #: noise of the statistics
 VARIANTS = ((0.2, 16.0, PC, F64), (0.2001, 16.0, PC, F64), (0.4, 16.0, PC, F64),
-            (0.4, 10.0, PC, F64), (0.2, 16.0, VERLET, F64), (0.2, 16.0, VERLET, F32))
+            (0.4, 10.0, PC, F64), (0.2, 16.0, VERLET, F64), (0.2, 16.0, VERLET, F32),
+            (0.3, 16.0, VERLET, F64))
 REFERENCE = VARIANTS[0]
 TWIN = VARIANTS[1]
 #: the figure's range of changes, %; points beyond it are marked at its edge with their value
