@@ -223,7 +223,7 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
             v = g[(g.case == case) & verlet]
             ax.plot(v.speed_up, 100 * v.error_vs_reference, ls="none", marker=markers[case],
                     mfc=line.get_color(), mec="k", ms=8,
-                    label="Verlet, CFL 0.2" if case == cases[-1] else None)
+                    label="Verlet, CFL 0.2 / 0.3" if case == cases[-1] else None)
             f = g[(g.case == case) & single]
             ax.plot(f.speed_up, 100 * f.error_vs_reference, ls="none", marker="x",
                     color=line.get_color(), ms=7,
@@ -240,9 +240,9 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
     axes[0].set_ylabel("change vs CFL 0.2, coef 16 (%)")
     axes[-1].legend(fontsize=7)
     fig.suptitle("Time step: CFL 0.2 → 0.4 (×2), then coef 16 → 10 (×1.6); hollow: the "
-                 "reference's noise twin; black-edged: Verlet (×2); ×: Verlet with float32 pairs "
-                 "(its gain is in the wall time, not here); runs that stopped are in the table "
-                 "only", fontsize=9)
+                 "reference's noise twin; black-edged: Verlet at CFL 0.2 (×2) and 0.3 (×3)\n"
+                 "×: Verlet with float32 pairs (its gain is in the wall time, not here); runs "
+                 "that stopped are in the table only", fontsize=9)
     fig.tight_layout()
     for ext in ("png", "pdf"):
         fig.savefig(f"{stem}.{ext}", dpi=150)
