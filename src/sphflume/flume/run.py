@@ -26,7 +26,7 @@ from sphflume.probes import Probes
 from sphflume.provenance import git_revision, physics_hash
 from sphflume.scene import load_scene
 from sphflume.scene.loader import dump_scene
-from sphflume.sph.solver import SimulationError
+from sphflume.sph.solver import SimulationError, particles_text
 from sphflume.waves.paddle import ABSORPTION_GAUGE_DX
 
 #: solver arrays saved in a checkpoint (current, cell-sorted order)
@@ -132,7 +132,6 @@ class FlumeRun:
         top_row = self.solver.z[: self.solver.n] > self.scene.water_level - dx
         self.surface_length = float(np.count_nonzero(top_row) * dx)
         self.pair_samples = []
-        self._escapes_reported = 0  # entries of solver.escape_log already logged
         self.wall_seconds_before = 0.0
         self.progress = Progress(run.end_time) if progress else None
         self.log = log
@@ -308,7 +307,7 @@ class FlumeRun:
                 s.dt = end - s.time
             split_due = self._split_due(s)
             s.step()
-            if len(s.escape_log) > self._escapes_reported:
+            if s.escape_log:
                 self._report_escapes(s)
             if self.paddle is not None:
                 self.paddle.update(t_old, s.time - t_old, self.eta_paddle)
@@ -329,18 +328,17 @@ class FlumeRun:
         return self.finish()
 
     def _report_escapes(self, s):
-        """One log line per escape the solver recorded since the last report (an escape under
-        the limit is tolerated, never silent)."""
+        """One log line per escape the solver recorded since the last report, which takes
+        them from its log (an escape under the limit is tolerated, never silent)."""
+        events, s.escape_log = s.escape_log, []
+        if not self.log:
+            return
         limit = s.params.max_escaped
-        for event in s.escape_log[self._escapes_reported:]:
-            where = ", ".join(f"#{i} at ({x:.4g}, {z:.4g})" for i, x, z in
-                              zip(event["particles"][:5], event["x"][:5], event["z"][:5]))
-            if self.log:
-                self.log(f"t = {event['time']:.6g} s, step {event['step']}: "
-                         f"{len(event['particles'])} fluid particle(s) {event['reason']}: "
-                         f"{where}; {s.escaped_total} escaped in all "
-                         f"(limit {'none' if limit < 0 else limit})")
-        self._escapes_reported = len(s.escape_log)
+        for event in events:
+            self.log(f"t = {event['time']:.6g} s, step {event['step']}: "
+                     f"{len(event['particles'])} fluid particle(s) {event['reason']}: "
+                     f"{particles_text(event)}; {s.escaped_total} escaped in all "
+                     f"(limit {'none' if limit < 0 else limit})")
 
     # ------------------------------------------------------------------ refinement
     def _split_due(self, s) -> bool:
@@ -386,7 +384,6 @@ class FlumeRun:
         self.refine_info = info
         self.refined = True
         self.solver = fine
-        self._escapes_reported = 0  # the fine solver keeps its own escape log
         if self.log:
             self.log(f"split {info['n_coarse'] - info['dropped']} particles into {k} at t = "
                      f"{fine.time:.6g} s: dx {info['dx_coarse']:g} -> {info['dx_fine']:.6g} m, "
@@ -411,7 +408,6 @@ class FlumeRun:
                            coarse.time)
         fine.stats = coarse.stats
         self.solver = fine
-        self._escapes_reported = 0
         self.refined = True
         self.refine_info = dict(info)
         self.snapshot_ids = np.asarray(arrays["run.snapshot_ids"], dtype=np.int64)

@@ -244,8 +244,9 @@ class Solver:
         self._shepard_out = np.zeros(n)
         self._near_wall = np.zeros(n, dtype=np.uint8)  # a wall particle within 2h
         self.escaped_total = 0
-        #: every escape, in order: dicts of time, step, reason, particles (ids), x, z (callers
-        #: report them; the solver only stops past params.max_escaped)
+        #: escapes not yet taken by a caller, in order: dicts of time, step, reason, particles
+        #: (ids), x, z; a caller that reports them empties the list (the solver only stops
+        #: past params.max_escaped)
         self.escape_log: list[dict] = []
         self.observers: list[Callable[["Solver"], None]] = []
         self._dt_floor = params.dt_collapse_ratio * params.cfl * h / params.ref_sound_speed
@@ -303,19 +304,16 @@ class Solver:
         self.u_previous[idx] = 0.0
         self.w_previous[idx] = 0.0
         self.escaped_total += int(idx.size)
-        self.escape_log.append({"time": self.time, "step": self.step_count, "reason": reason,
-                                "particles": self.particle_id[idx].tolist(),
-                                "x": self.x[idx].tolist(), "z": self.z[idx].tolist()})
+        event = {"time": self.time, "step": self.step_count, "reason": reason,
+                 "particles": self.particle_id[idx].tolist(),
+                 "x": self.x[idx].tolist(), "z": self.z[idx].tolist()}
+        self.escape_log.append(event)
         limit = self.params.max_escaped
         if limit >= 0 and self.escaped_total > limit:
-            pts = ", ".join(f"#{int(self.particle_id[i])} at ({self.x[i]:.4g}, {self.z[i]:.4g})"
-                            for i in idx[:5])
             raise SimulationError(
                 f"t = {self.time:.6g} s, step {self.step_count}: {self.escaped_total} fluid "
-                f"particles escaped in all (limit {limit}); {idx.size} {reason} now: {pts}",
-                {"time": self.time, "step": self.step_count,
-                 "particles": self.particle_id[idx].tolist(),
-                 "x": self.x[idx].tolist(), "z": self.z[idx].tolist()})
+                f"particles escaped in all (limit {limit}); {idx.size} {reason} now: "
+                f"{particles_text(event)}", event)
 
     def _set_walls(self, t: float):
         for group, motion in self.motions.items():
@@ -568,6 +566,12 @@ class Solver:
 
     def total_mass(self) -> float:
         return float(self.mass.sum())
+
+
+def particles_text(event: dict, most: int = 5) -> str:
+    """'#id at (x, z), ...' for the first ``most`` particles of an escape event."""
+    return ", ".join(f"#{i} at ({x:.4g}, {z:.4g})" for i, x, z in
+                     zip(event["particles"][:most], event["x"][:most], event["z"][:most]))
 
 
 def _index_or_slice(idx: np.ndarray):
