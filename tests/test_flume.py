@@ -9,8 +9,9 @@ from sphflume.scene import write_scene
 from sphflume.scene.breakwater import composite_breakwater
 
 
-def _scene(tmp_path, name, end_time, height=0.12, **run):
-    scene = composite_breakwater(d=0.326, H=height, T=1.3, dx=0.02, end_time=end_time)
+def _scene(tmp_path, name, end_time, height=0.12, numerics=None, **run):
+    scene = composite_breakwater(d=0.326, H=height, T=1.3, dx=0.02, end_time=end_time,
+                                 numerics=numerics)
     path = tmp_path / f"{name}.yaml"
     write_scene(scene, path)
     if run:
@@ -101,8 +102,11 @@ def test_output_is_cf_style_and_complete(still_run):
     assert np.median(np.diff(ds.time.values)) <= 1.0e-3 + 2e-4
 
 
-def test_resume_gives_the_same_force_series(tmp_path):
-    path = _scene(tmp_path, "ckpt", end_time=0.3, checkpoint_interval=0.1, settle_time=0.0)
+@pytest.mark.parametrize("integrator", ["predictor_corrector", "verlet"])
+def test_resume_gives_the_same_force_series(tmp_path, integrator):
+    # with Verlet the n-1 state and the last step travel in the checkpoint too
+    path = _scene(tmp_path, "ckpt", end_time=0.3, numerics={"integrator": integrator},
+                  checkpoint_interval=0.1, settle_time=0.0)
     full = FlumeRun(path, tmp_path / "full" / "forces.nc", progress=False).run()
     cut = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
     assert cut.run(stop_at=0.15) is None
@@ -110,6 +114,8 @@ def test_resume_gives_the_same_force_series(tmp_path):
     resumed = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
     assert resumed.restore()
     assert resumed.solver.time >= 0.15
+    if integrator == "verlet":
+        assert not resumed.solver.verlet_restart  # goes on with the leapfrog, no Euler step
     resumed.run()
     a = xr.open_dataset(full.forces_path, decode_timedelta=False)
     b = xr.open_dataset(tmp_path / "cut" / "forces.nc", decode_timedelta=False)

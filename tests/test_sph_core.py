@@ -118,11 +118,7 @@ def test_polyline_wall_normals_point_into_the_fluid_and_fan_convex_corners():
 
 @pytest.fixture(scope="module")
 def settled_tank():
-    solver = tanks.still_tank(width=1.0, depth=0.4, dx=0.02)
-    mass0 = np.sort(solver.mass)
-    solver.settle(0.5, damping_time=0.05)
-    solver.run(2.0)
-    return solver, mass0
+    return tanks.settled_still_tank(width=1.0, depth=0.4, dx=0.02)
 
 
 def test_still_tank_is_at_rest(settled_tank):
@@ -178,10 +174,8 @@ def test_particle_shifting_keeps_the_still_tank_from_compacting():
     # pressure 6.5 % off: the xfail above); shifting the interior keeps its spacing. Measured
     # (max pressure error / largest speed at 2.5 s): D = 0.05: 3.1 % / 0.010 m/s, D = 0.1:
     # 2.7 % / 0.054, D = 0.2: 2.7 % / 0.021 (the speed is one particle's, noisy)
-    solver = tanks.still_tank(width=1.0, depth=0.4, dx=0.02, particle_shifting=0.2)
-    mass0 = np.sort(solver.mass)
-    solver.settle(0.5, damping_time=0.05)
-    solver.run(2.0)
+    solver, mass0 = tanks.settled_still_tank(width=1.0, depth=0.4, dx=0.02,
+                                             particle_shifting=0.2)
     metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
     print(f"still tank, shifting 0.2: max relative pressure error "
           f"{metrics.max_pressure_error:.3f}, zero-pressure level "

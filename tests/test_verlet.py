@@ -1,12 +1,10 @@
-"""Verlet time integration (one rate evaluation per step): the scheme itself, the SPH checks of
-the core with it, and a resumed run that repeats an uninterrupted one."""
+"""Verlet time integration (one rate evaluation per step): the scheme itself and the SPH checks
+of the core with it (a resumed Verlet run: tests/test_flume.py; across a split:
+tests/test_splitting.py)."""
 import numpy as np
 import pytest
-import xarray as xr
 
-from sphflume.flume.run import FlumeRun
-from sphflume.scene import SceneError, scene_from_dict, write_scene
-from sphflume.scene.breakwater import composite_breakwater
+from sphflume.scene import SceneError, scene_from_dict
 from sphflume.sph.integrator import verlet_step
 from sphflume.validation import tanks
 
@@ -36,10 +34,8 @@ def test_verlet_still_tank_stays_at_rest():
     # measured (1.0 m x 0.4 m, dx = 0.02 m, 2 s after the settle): max speed 0.029 m/s (1.5 %
     # of sqrt(g h)), pressure error 4.2 % (predictor-corrector 6.5 %: the xfail in
     # test_sph_core), in 15,432 steps as the predictor-corrector's 15,430, at half the rates
-    solver = tanks.still_tank(width=1.0, depth=0.4, dx=0.02, integrator="verlet")
-    mass0 = np.sort(solver.mass)
-    solver.settle(0.5, damping_time=0.05)
-    solver.run(2.0)
+    solver, mass0 = tanks.settled_still_tank(width=1.0, depth=0.4, dx=0.02,
+                                             integrator="verlet")
     metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
     print(f"still tank, Verlet: max speed {metrics.max_speed:.4f} m/s, pressure error "
           f"{metrics.max_pressure_error:.3f}, zero-pressure level "
@@ -81,32 +77,6 @@ def test_scene_names_a_bad_integrator():
            "run": {"end_time": 1.0}}
     with pytest.raises(SceneError, match=r"numerics\.integrator.*leapfrog"):
         scene_from_dict(doc)
-
-
-def test_verlet_resume_gives_the_same_force_series(tmp_path):
-    # the n-1 state and the last step travel in the checkpoint: bit for bit
-    import yaml
-
-    scene = composite_breakwater(d=0.326, H=0.12, T=1.3, dx=0.02, end_time=0.3)
-    path = tmp_path / "verlet.yaml"
-    write_scene(scene, path)
-    doc = yaml.safe_load(path.read_text())
-    doc["numerics"]["integrator"] = "verlet"
-    doc["physics"]["settle_time"] = 0.0
-    doc["run"]["checkpoint_interval"] = 0.1
-    path.write_text(yaml.safe_dump(doc))
-    full = FlumeRun(path, tmp_path / "full" / "forces.nc", progress=False).run()
-    cut = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
-    assert cut.run(stop_at=0.15) is None
-    resumed = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
-    assert resumed.restore()
-    assert not resumed.solver.verlet_restart  # goes on with the leapfrog, not an Euler step
-    resumed.run()
-    a = xr.open_dataset(full.forces_path, decode_timedelta=False)
-    b = xr.open_dataset(tmp_path / "cut" / "forces.nc", decode_timedelta=False)
-    assert np.array_equal(a.time.values, b.time.values)
-    assert np.array_equal(a.wall_force.values, b.wall_force.values)
-    assert np.array_equal(a.paddle_position.values, b.paddle_position.values)
 
 
 def test_study_config_chooses_the_integrator_of_every_case():

@@ -46,6 +46,16 @@ def still_tank(width=1.0, depth=0.4, dx=0.02, **params) -> Solver:
                   (-2 * dx, width + 2 * dx, -2 * dx, 1.5 * depth))
 
 
+def settled_still_tank(width=1.0, depth=0.4, dx=0.02, run_time=2.0, **params):
+    """:func:`still_tank` settled for 0.5 s (damping time 0.05 s) and run for ``run_time``
+    seconds: (solver, the sorted particle masses at the start), for the still-water checks."""
+    solver = still_tank(width=width, depth=depth, dx=dx, **params)
+    mass0 = np.sort(solver.mass)
+    solver.settle(0.5, damping_time=0.05)
+    solver.run(run_time)
+    return solver, mass0
+
+
 @dataclass
 class StillTankMetrics:
     max_speed: float                 # m/s
