@@ -40,7 +40,8 @@ def test_escapes_past_the_limit_stop_the_run_loudly(tmp_path):
     assert proc.returncode == 3, proc.stderr
     assert "Traceback" not in proc.stderr
     m = re.search(r"t = ([0-9.]+) s, step (\d+): (\d+) fluid particles escaped in all "
-                  r"\(limit (\d+)\); \d+ left the domain now: #(\d+) at \(([-0-9.]+), ", proc.stderr)
+                  r"\(limit (\d+)\); \d+ left the domain through its x_max end "
+                  r"\(x > [0-9.]+ m\) now: #(\d+) at \(([-0-9.]+), ", proc.stderr)
     assert m, proc.stderr
     assert 0.0 < float(m.group(1)) < 2.0 and int(m.group(3)) > int(m.group(4))
     named_id, named_x = int(m.group(5)), float(m.group(6))
@@ -134,5 +135,9 @@ def test_an_escape_under_the_limit_is_logged_with_its_reason(tmp_path, small_tan
     job.run()
     lines = [m for m in messages if "escaped in all" in m]
     assert len(lines) == 1, messages
-    assert re.search(rf"step 0: 1 fluid particle\(s\) left the domain: #{particle} at \(100, "
+    assert re.search(rf"step 0: 1 fluid particle\(s\) left the domain through its x_max end "
+                     rf"\(x > [0-9.]+ m\): #{particle} at \(100, "
                      r".*; 1 escaped in all \(limit 1\)", lines[0]), lines[0]
+    attrs = read_series(tmp_path / "forces.nc").attrs
+    assert (attrs["escaped_total"], attrs["escaped_x_max"], attrs["escaped_top"],
+            attrs["escaped_density"]) == (1, 1, 0, 0)

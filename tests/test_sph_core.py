@@ -246,6 +246,31 @@ def test_escape_past_the_limit_stops_with_a_named_particle():
         solver.step()
 
 
+def test_escapes_are_counted_by_the_side_left_through_or_the_density():
+    # splashes through the top, overtopping water behind a wall and a particle the pressure no
+    # longer holds are told apart (Solver.escaped_by_kind; the forces file's escaped_* attrs)
+    solver = tanks.still_tank(width=0.4, depth=0.2, dx=0.02, max_escaped=-1)
+    x_max, z_max = solver.grid.x_max, solver.grid.z_max
+    ids = solver.particle_id[:4].copy()
+    solver.z[0] = z_max + 0.5
+    solver.x[1] = x_max + 0.5
+    solver.x[2], solver.z[2] = x_max + 0.5, z_max + 0.5   # past the corner: by its height
+    solver.x[3] = solver.grid.x_min - 0.5
+    solver.step()
+    assert solver.escaped_by_kind == {"top": 2, "x_max": 1, "x_min": 1, "bottom": 0,
+                                      "density": 0}
+    events = {e["kind"]: e for e in solver.escape_log}
+    assert sorted(events["top"]["particles"]) == sorted(ids[[0, 2]].tolist())
+    assert events["x_max"]["particles"] == [ids[1]]
+    assert events["top"]["reason"] == f"left the domain through its top (z > {z_max:.4g} m)"
+    assert events["x_min"]["reason"].startswith("left the domain through its x_min end (x < ")
+    i = int(np.flatnonzero(solver.active)[0])
+    solver.rho[i] = 2.0 * solver.params.rest_density  # past the density limits
+    solver.step()
+    assert solver.escaped_by_kind["density"] >= 1
+    assert sum(solver.escaped_by_kind.values()) == solver.escaped_total
+
+
 def test_non_finite_state_stops_the_run():
     solver = tanks.still_tank(width=0.4, depth=0.2, dx=0.02)
     solver.rho[3] = np.nan

@@ -26,7 +26,7 @@ from sphflume.probes import Probes
 from sphflume.provenance import git_revision, physics_hash
 from sphflume.scene import load_scene
 from sphflume.scene.loader import dump_scene
-from sphflume.sph.solver import SimulationError, particles_text
+from sphflume.sph.solver import ESCAPE_KINDS, SimulationError, particles_text
 from sphflume.waves.paddle import ABSORPTION_GAUGE_DX
 
 #: solver arrays saved in a checkpoint (current, cell-sorted order)
@@ -234,7 +234,8 @@ class FlumeRun:
     def save_checkpoint(self):
         s = self.solver
         meta = {"time": s.time, "step": s.step_count, "dt": s.dt,
-                "escaped_total": s.escaped_total, "stat_steps": s.stats.steps,
+                "escaped_total": s.escaped_total, "escaped_by_kind": dict(s.escaped_by_kind),
+                "stat_steps": s.stats.steps,
                 "verlet_restart": s.verlet_restart, "dt_previous": s.dt_previous,
                 "wall_seconds": self.wall_seconds_before + s.stats.compute_seconds,
                 "paddle": self.paddle.to_dict() if self.paddle is not None else None,
@@ -259,6 +260,7 @@ class FlumeRun:
             getattr(s, k)[:] = arrays[f"solver.{k}"]
         s.time, s.step_count, s.dt = float(meta["time"]), int(meta["step"]), float(meta["dt"])
         s.escaped_total = int(meta["escaped_total"])
+        s.escaped_by_kind.update({k: int(v) for k, v in meta.get("escaped_by_kind", {}).items()})
         s.verlet_restart = bool(meta.get("verlet_restart", True))
         s.dt_previous = float(meta.get("dt_previous", 0.0))
         self._gauge_reading = None  # the state was replaced in place
@@ -383,6 +385,9 @@ class FlumeRun:
         info["dropped"] = int(info["dropped"])
         self.refine_info = info
         self.refined = True
+        # the escapes by kind go on counting over both phases (the coarse ones are dropped
+        # at the split: refine_info's "dropped")
+        fine.escaped_by_kind.update(old.escaped_by_kind)
         self.solver = fine
         if self.log:
             self.log(f"split {info['n_coarse'] - info['dropped']} particles into {k} at t = "
@@ -435,6 +440,7 @@ class FlumeRun:
             "sphflume_version": __version__, "git_revision": git_revision(),
             "physics_hash": physics_hash(), "still_water_level_m": sc.water_level,
             "escaped_total": s.escaped_total, "complete": True,
+            **{f"escaped_{kind}": s.escaped_by_kind[kind] for kind in ESCAPE_KINDS},
             "still_water_surface_length_m": self.surface_length,
             "paddle_gauge_datum_m": self.paddle_datum,
         }

@@ -107,6 +107,12 @@ class SolverParams:
 
 #: time integration schemes of SolverParams.integrator
 INTEGRATORS = ("predictor_corrector", "verlet")
+#: why particles escape (Solver.escaped_by_kind): the side of the domain they left through
+#: (splashes and jets through the top, overtopping water through an end behind a wall are
+#: water the model has no room for; a blow-up also ends here), or a density outside
+#: SolverParams.density_limits (a particle the pressure no longer holds)
+ESCAPE_KINDS = ("top", "x_max", "x_min", "bottom", "density")
+
 #: working precisions of the pair loop (SolverParams.pair_precision)
 PAIR_PRECISIONS = {"float64": np.float64, "float32": np.float32}
 
@@ -244,6 +250,9 @@ class Solver:
         self._shepard_out = np.zeros(n)
         self._near_wall = np.zeros(n, dtype=np.uint8)  # a wall particle within 2h
         self.escaped_total = 0
+        #: escapes so far by kind (ESCAPE_KINDS): which side of the domain a particle left
+        #: through, or the density range; they add up to escaped_total
+        self.escaped_by_kind = dict.fromkeys(ESCAPE_KINDS, 0)
         #: escapes not yet taken by a caller, in order: dicts of time, step, reason, particles
         #: (ids), x, z; a caller that reports them empties the list (the solver only stops
         #: past params.max_escaped)
@@ -283,7 +292,7 @@ class Solver:
                             self.cell)
         newly_out = (self.cell == neighbours.INACTIVE) & self.active
         if newly_out.any():
-            self._escape(np.flatnonzero(newly_out), reason="left the domain")
+            self._escape_from_grid(np.flatnonzero(newly_out))
         self.n_active = neighbours.counting_sort(self.cell, g.n_cells, self.order, self.cell_start)
         rows = self._sorted_rows
         neighbours.permute_rows(self.order, self._fluid[:rows], self._scratch_fluid[:rows])
@@ -296,15 +305,41 @@ class Solver:
                 f"{self.n_active} active + {self.escaped_total} escaped != {self.n} fluid particles",
                 {"time": self.time, "step": self.step_count})
 
-    def _escape(self, idx: np.ndarray, reason: str):
-        """Count particles as escaped: excluded from interactions, frozen, never dropped."""
+    def _escape_from_grid(self, idx: np.ndarray):
+        """Escape particles that left the cell grid (the domain and a one-cell margin), one
+        event per side they left through: the top (splashes, jets), an end (overtopping water
+        behind a wall) or the bottom. A particle past a corner counts by its height."""
+        g = self.grid
+        # the cell indices as neighbours.cell_ids computes them
+        cx = np.floor((self.x[idx] - g.x_min) * (1.0 / g.size))
+        cz = np.floor((self.z[idx] - g.z_min) * (1.0 / g.size))
+        top, bottom = cz >= g.nz, cz < 0
+        beside = ~(top | bottom)
+        sides = (("top", top, f"z > {g.z_max:.4g} m"), ("bottom", bottom, f"z < {g.z_min:.4g} m"),
+                 ("x_max", beside & (cx >= g.nx), f"x > {g.x_max:.4g} m"),
+                 ("x_min", beside & (cx < 0), f"x < {g.x_min:.4g} m"))
+        counted = np.zeros(idx.size, dtype=bool)
+        for kind, where, bound in sides:
+            if where.any():
+                counted |= where
+                side = f"its {kind}" if kind in ("top", "bottom") else f"its {kind} end"
+                self._escape(idx[where], reason=f"left the domain through {side} ({bound})",
+                             kind=kind)
+        if not counted.all():  # a non-finite position (the guard names it)
+            self._escape(idx[~counted], reason="left the domain (position not finite)",
+                         kind="top")
+
+    def _escape(self, idx: np.ndarray, reason: str, kind: str):
+        """Count particles as escaped: excluded from interactions, frozen, never dropped.
+        ``kind``: one of ESCAPE_KINDS (escaped_by_kind)."""
         self.active[idx] = False
         self.u[idx] = 0.0
         self.w[idx] = 0.0
         self.u_previous[idx] = 0.0
         self.w_previous[idx] = 0.0
         self.escaped_total += int(idx.size)
-        event = {"time": self.time, "step": self.step_count, "reason": reason,
+        self.escaped_by_kind[kind] += int(idx.size)
+        event = {"time": self.time, "step": self.step_count, "reason": reason, "kind": kind,
                  "particles": self.particle_id[idx].tolist(),
                  "x": self.x[idx].tolist(), "z": self.z[idx].tolist()}
         self.escape_log.append(event)
@@ -483,7 +518,8 @@ class Solver:
                                  | (self.rho[:n] > hi * prm.rest_density))
             # as DualSPHysics does with its density limits: the particle is taken out of the
             # interactions, counted as escaped (the escape limit applies), never dropped silently
-            self._escape(out, reason=f"left the density range [{lo:g}, {hi:g}] rho0")
+            self._escape(out, reason=f"left the density range [{lo:g}, {hi:g}] rho0",
+                         kind="density")
         total_mass = float(np.sum(self.mass))
         if not abs(total_mass - self._initial_mass) <= 1e-12 * self._initial_mass:
             raise SimulationError(
