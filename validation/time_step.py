@@ -48,7 +48,8 @@ F64, F32 = "float64", "float32"
 #: noise of the statistics
 VARIANTS = ((0.2, 16.0, PC, F64), (0.2001, 16.0, PC, F64), (0.4, 16.0, PC, F64),
             (0.4, 10.0, PC, F64), (0.2, 16.0, VERLET, F64), (0.2, 16.0, VERLET, F32),
-            (0.3, 16.0, VERLET, F64))
+            (0.3, 16.0, VERLET, F64), (0.2001, 16.0, VERLET, F64), (0.25, 16.0, VERLET, F64),
+            (0.25, 16.0, VERLET, F32), (0.3001, 16.0, VERLET, F64))
 REFERENCE = VARIANTS[0]
 TWIN = VARIANTS[1]
 #: the figure's range of changes, %; points beyond it are marked at its edge with their value
