@@ -75,16 +75,23 @@ def test_wall_end_table_is_the_mirror_lattice_of_a_corner():
     assert np.all(table[:, -1] == 0.0)
 
 
-def test_cell_list_finds_exactly_the_brute_force_pairs():
+@pytest.mark.parametrize("open_top", [False, True])
+def test_cell_list_finds_exactly_the_brute_force_pairs(open_top):
+    # with an open top, particles up to 0.1 m above the grid (splashes) go into its top row
+    # of cells and still meet exactly their neighbours within 2h
     rng = np.random.default_rng(1)
-    x, z = rng.uniform(0, 0.3, 400), rng.uniform(0, 0.2, 400)
+    top = 0.3 if open_top else 0.2
+    x, z = rng.uniform(0, 0.3, 400), rng.uniform(0, top, 400)
     h = 0.01
     grid = neighbours.CellGrid.covering(0, 0.3, 0, 0.2, 2 * h)
+    if open_top:
+        assert np.sum(z >= grid.z_max) > 50  # above the grid
     cell = np.zeros(x.size, dtype=np.int64)
     order = np.zeros(x.size, dtype=np.int64)
     start = np.zeros(grid.n_cells + 1, dtype=np.int64)
     neighbours.cell_ids(x, z, np.ones(x.size, bool), grid.x_min, grid.z_min, grid.size,
-                        grid.nx, grid.nz, cell)
+                        grid.nx, grid.nz, cell, open_top)
+    assert np.all(cell >= 0)
     neighbours.counting_sort(cell, grid.n_cells, order, start)
     xs, zs, cs = x[order], z[order], cell[order]
     found = set()
@@ -249,7 +256,7 @@ def test_escape_past_the_limit_stops_with_a_named_particle():
 def test_escapes_are_counted_by_the_side_left_through_or_the_density():
     # splashes through the top, overtopping water behind a wall and a particle the pressure no
     # longer holds are told apart (Solver.escaped_by_kind; the forces file's escaped_* attrs)
-    solver = tanks.still_tank(width=0.4, depth=0.2, dx=0.02, max_escaped=-1)
+    solver = tanks.still_tank(width=0.4, depth=0.2, dx=0.02, max_escaped=-1, open_top=False)
     x_max, z_max = solver.grid.x_max, solver.grid.z_max
     ids = solver.particle_id[:4].copy()
     solver.z[0] = z_max + 0.5
@@ -269,6 +276,30 @@ def test_escapes_are_counted_by_the_side_left_through_or_the_density():
     solver.step()
     assert solver.escaped_by_kind["density"] >= 1
     assert sum(solver.escaped_by_kind.values()) == solver.escaped_total
+
+
+def test_a_splash_above_the_open_top_flies_on_and_comes_back():
+    # the default: a particle above the domain is not escaped but falls under gravity alone
+    # (nothing is within 2h of it) and rejoins the grid below the top
+    solver = tanks.still_tank(width=0.4, depth=0.2, dx=0.02)
+    assert solver.params.open_top
+    pid = int(solver.particle_id[0])
+    solver.x[0], solver.z[0] = 0.2, solver.grid.z_max + 0.05
+    solver.u[0], solver.w[0] = 0.0, 1.0
+    solver.u_previous[0], solver.w_previous[0] = 0.0, 1.0
+    z0 = float(solver.z[0])
+    t0 = solver.time
+    solver.run(t0 + 0.1)
+    i = int(np.flatnonzero(solver.particle_id == pid)[0])
+    t = solver.time - t0
+    assert solver.escaped_total == 0 and solver.active[i]
+    g = solver.params.gravity
+    # ballistic flight (the time integration's error in the position is of order g dt t)
+    assert solver.z[i] == pytest.approx(z0 + t - 0.5 * g * t * t, abs=2e-3)
+    assert solver.w[i] == pytest.approx(1.0 - g * t, abs=1e-2)
+    solver.run(t0 + 0.4)   # back down through the top of the grid
+    i = int(np.flatnonzero(solver.particle_id == pid)[0])
+    assert solver.z[i] < solver.grid.z_max and solver.escaped_total == 0
 
 
 def test_non_finite_state_stops_the_run():

@@ -120,7 +120,8 @@ def split_solver(scene, solver: Solver, motions, paddle_displacement: float = 0.
         clearance)
     box = scene.domain
     cx = np.clip(fluid["x"], box.x_min, box.x_max)
-    cz = np.clip(fluid["z"], box.z_min, box.z_max)
+    # above an open top a daughter flies on, as its mother did
+    cz = np.clip(fluid["z"], box.z_min, np.inf if solver.params.open_top else box.z_max)
     clipped = int(np.count_nonzero((cx != fluid["x"]) | (cz != fluid["z"])))
     fluid["x"], fluid["z"] = cx, cz
     fine = fine_solver(scene, solver.params, fluid, motions, solver.threads, solver.time)

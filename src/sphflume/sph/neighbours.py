@@ -50,8 +50,11 @@ class CellGrid:
 
 
 @njit(cache=True)
-def cell_ids(x, z, active, x_min, z_min, size, nx, nz, out):
-    """Cell id (row-major, z slow) of each particle; INACTIVE for inactive ones or outside the grid."""
+def cell_ids(x, z, active, x_min, z_min, size, nx, nz, out, open_top):
+    """Cell id (row-major, z slow) of each particle; INACTIVE for inactive ones or outside the
+    grid. With ``open_top`` a particle above the grid is put in the top row of cells instead:
+    the neighbour search tests true distances, so it still meets exactly the particles within
+    2h of it (none, for a splash in free flight, or the others of its jet)."""
     inv = 1.0 / size
     for i in range(x.size):
         if not active[i]:
@@ -59,6 +62,8 @@ def cell_ids(x, z, active, x_min, z_min, size, nx, nz, out):
             continue
         cx = int(math.floor((x[i] - x_min) * inv))
         cz = int(math.floor((z[i] - z_min) * inv))
+        if open_top and cz >= nz:
+            cz = nz - 1
         if cx < 0 or cz < 0 or cx >= nx or cz >= nz:
             out[i] = INACTIVE
         else:

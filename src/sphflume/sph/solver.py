@@ -78,6 +78,10 @@ class SolverParams:
     pair_precision: str = "float64"
     shepard_region: tuple[float, float, float, float] = (-math.inf, math.inf, -math.inf, math.inf)
     max_escaped: int = 0                #: escapes tolerated before the run stops (-1: any number)
+    #: particles above the domain fly on (the neighbour search takes them in its top row of
+    #: cells) instead of escaping: splashes and jets come back down; through the sides and the
+    #: bottom they escape
+    open_top: bool = True
     dt_collapse_ratio: float = 1.0e-3   #: stop when dt < ratio * initial acoustic dt
     density_limits: tuple[float, float] = (0.7, 1.3)  #: rho/rho0 outside: particle excluded
 
@@ -279,7 +283,9 @@ class Solver:
     # ------------------------------------------------------------------ structure
     def _check_inside_domain_at_start(self):
         x_min, x_max, z_min, z_max = self.domain
-        outside = (self.x < x_min) | (self.x > x_max) | (self.z < z_min) | (self.z > z_max)
+        # above an open top is inside (a splash in flight when a split builds a fine solver)
+        above = (self.z > z_max) & (not self.params.open_top)
+        outside = (self.x < x_min) | (self.x > x_max) | (self.z < z_min) | above
         if outside.any():
             i = int(np.flatnonzero(outside)[0])
             raise ValueError(f"{int(outside.sum())} fluid particles start outside the domain "
@@ -289,7 +295,7 @@ class Solver:
         """Counting-sort fluid particles by cell and permute every per-particle array."""
         g = self.grid
         neighbours.cell_ids(self.x, self.z, self.active, g.x_min, g.z_min, g.size, g.nx, g.nz,
-                            self.cell)
+                            self.cell, self.params.open_top)
         newly_out = (self.cell == neighbours.INACTIVE) & self.active
         if newly_out.any():
             self._escape_from_grid(np.flatnonzero(newly_out))
@@ -365,7 +371,7 @@ class Solver:
             self.w_cell_start[:] = 0
             return
         neighbours.cell_ids(self.wall_x, self.wall_z, self._w_active, g.x_min, g.z_min, g.size,
-                            g.nx, g.nz, self.w_cell)
+                            g.nx, g.nz, self.w_cell, False)
         neighbours.counting_sort(self.w_cell, g.n_cells, self.w_order, self.w_cell_start)
 
     # ------------------------------------------------------------------ physics
