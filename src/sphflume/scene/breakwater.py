@@ -13,7 +13,9 @@ position, z from the flat bed, every dimension an argument (config ``geometry``)
     seaward slope 1:slope up to mound_height, reached at x_crest = toe_x + slope * mound_height,
     berm of berm_width, vertical wall at x_wall = x_crest + berm_width up to wall_crest,
     caisson crest of caisson_width, rear face down to the bed, a rear tank of rear_tank_length
-    (catches overtopping) closed by a vertical end wall up to wall_crest.
+    (catches overtopping) closed by a vertical end wall rear_wall_height above the bed
+    (default 1.5 wall_crest: water thrown over the caisson stays in the tank instead of
+    flying past the domain's end and counting as escaped).
 
 The Shepard region starts at the middle of the slope, x = toe_x + slope * mound_height / 2
 (3.8915 m with the paper's numbers; the paper quotes 3.886 m).
@@ -100,6 +102,7 @@ def composite_breakwater(
     wall_crest: float = 0.566,
     caisson_width: float = 0.2,
     rear_tank_length: float = 0.3,
+    rear_wall_height: float | None = None,
     end_time: float = 40.0,
     name: str | None = None,
     absorption: bool = True,
@@ -143,7 +146,10 @@ def composite_breakwater(
                 [x_wall, mound_height], [x_wall, wall_crest]]
     if rear_tank_length > 0.0:
         x_end = x_rear + rear_tank_length
-        vertices += [[x_rear, wall_crest], [x_rear, 0.0], [x_end, 0.0], [x_end, wall_crest]]
+        rear_top = 1.5 * wall_crest if rear_wall_height is None else rear_wall_height
+        if not rear_top > 0.0:
+            raise ValueError(f"rear_wall_height = {rear_wall_height} m must be > 0")
+        vertices += [[x_rear, wall_crest], [x_rear, 0.0], [x_end, 0.0], [x_end, rear_top]]
     else:
         vertices += [[x_rear, wall_crest]]
 
