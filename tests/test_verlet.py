@@ -90,5 +90,13 @@ def test_study_config_chooses_the_integrator_of_every_case():
 
     default = breakwater_from_config(config(), 0.326, 0.12, warn=False)
     assert default.numerics.integrator == "predictor_corrector"
+    assert (default.numerics.cfl, default.numerics.pair_precision) == (0.2, "float64")
     chosen = config(integrator="verlet")
     assert breakwater_from_config(chosen, 0.326, 0.12, warn=False).numerics.integrator == "verlet"
+    # the fast overlay of the paper profile (config/fast.yaml)
+    import yaml
+    from pathlib import Path
+    fast = yaml.safe_load((Path(__file__).parents[1] / "config" / "fast.yaml").read_text())
+    scene = breakwater_from_config(config(**fast["resolution"]), 0.326, 0.12, warn=False)
+    assert (scene.numerics.integrator, scene.numerics.cfl, scene.numerics.pair_precision) == (
+        "verlet", 0.25, "float32")

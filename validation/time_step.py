@@ -15,8 +15,10 @@ wave against the run at CFL 0.2, coef 16 (the default, the paper's):
 Variants: (CFL, coef) = (0.2, 16) reference, (0.2001, 16) its noise twin (a step 0.05 %
 longer: what differs from the reference is chaos, not the time step), (0.4, 16), (0.4, 10),
 all predictor-corrector, and (0.2, 16) with the Verlet integrator (the same steps, one rate
-evaluation each instead of two), in float64 and with the pair loop in float32, and Verlet
-at CFL 0.3. The speed-up counts rate evaluations (particle-steps times
+evaluation each instead of two), in float64 and with the pair loop in float32, Verlet
+at CFL 0.25 and 0.3 (float64 and float32), and Verlet's own noise twins at CFL 0.2001 and
+0.3001. The escapes are tabulated by kind (the side of the domain left through, or the
+density limits; solver.ESCAPE_KINDS). The speed-up counts rate evaluations (particle-steps times
 evaluations per step); wall times of runs side by side are noisy. Writes, under --out
 (default validation/out/time_step), one directory per run (scene.yaml, forces.nc, out/) and
 time_step.csv, time_step.md and time_step.png/pdf. Differences of the force statistics below
@@ -40,6 +42,7 @@ import xarray as xr
 import yaml
 
 from sphflume.analysis.convergence import QUANTITIES, UNITS, run_quantities
+from sphflume.sph.solver import ESCAPE_KINDS
 
 PC, VERLET = "predictor_corrector", "verlet"
 F64, F32 = "float64", "float32"
@@ -49,7 +52,7 @@ F64, F32 = "float64", "float32"
 VARIANTS = ((0.2, 16.0, PC, F64), (0.2001, 16.0, PC, F64), (0.4, 16.0, PC, F64),
             (0.4, 10.0, PC, F64), (0.2, 16.0, VERLET, F64), (0.2, 16.0, VERLET, F32),
             (0.3, 16.0, VERLET, F64), (0.2001, 16.0, VERLET, F64), (0.25, 16.0, VERLET, F64),
-            (0.25, 16.0, VERLET, F32), (0.3001, 16.0, VERLET, F64))
+            (0.25, 16.0, VERLET, F32), (0.3001, 16.0, VERLET, F64), (0.3, 16.0, VERLET, F32))
 REFERENCE = VARIANTS[0]
 TWIN = VARIANTS[1]
 #: the figure's range of changes, %; points beyond it are marked at its edge with their value
@@ -101,6 +104,14 @@ def escaped(where: Path) -> int:
         return int(ds.escaped_particles.values[-1])
 
 
+def escaped_kinds(where: Path) -> str:
+    """The escapes by kind, e.g. "x_max 1, bottom 1" ("" when none or not recorded: files
+    written before the kinds were)."""
+    with xr.open_dataset(where / "forces.nc", decode_timedelta=False) as ds:
+        return ", ".join(f"{k} {int(ds.attrs[f'escaped_{k}'])}" for k in ESCAPE_KINDS
+                         if int(ds.attrs.get(f"escaped_{k}", 0)) > 0)
+
+
 def failed_rows(where: Path) -> list[dict]:
     """Rows (no values) for a run that stopped: its numerics and the solver's message."""
     log = where / "run.log"
@@ -137,7 +148,7 @@ def table(out: Path) -> pd.DataFrame:
                 "particle_steps": run["n_fluid"] * run["steps"],
                 "evaluations": run["n_fluid"] * run["steps"] * EVALUATIONS[integrator],
                 "wall_seconds": run["wall_seconds"], "escaped": escaped(path.parent.parent),
-                "status": "ok"}
+                "escaped_kinds": escaped_kinds(path.parent.parent), "status": "ok"}
         for name, value in run_quantities(s).items():
             rows.append({**base, "quantity": name, "unit": UNITS[name],
                          "value": np.nan if value is None else float(value)})
@@ -194,7 +205,9 @@ def markdown(df: pd.DataFrame) -> str:
                          f"{row.status} |" + " |" * (len(QUANTITIES) - 1))
             continue
         lines.append(f"| {case} | {dx:g} | {label} | {cfl:g} | {coef:g} | {int(row.steps):,} | "
-                     f"{row.speed_up:.2f}× | {row.wall_ratio:.2f}× | {int(row.escaped)} | "
+                     f"{row.speed_up:.2f}× | {row.wall_ratio:.2f}× | {int(row.escaped)}"
+                     + (f" ({row.escaped_kinds})" if isinstance(row.escaped_kinds, str)
+                        and row.escaped_kinds else "") + " | "
                      + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -224,7 +237,8 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
             v = g[(g.case == case) & verlet]
             ax.plot(v.speed_up, 100 * v.error_vs_reference, ls="none", marker=markers[case],
                     mfc=line.get_color(), mec="k", ms=8,
-                    label="Verlet, CFL 0.2 / 0.3" if case == cases[-1] else None)
+                    label="Verlet, CFL 0.2 / 0.25 / 0.3 (+ twins)" if case == cases[-1]
+                    else None)
             f = g[(g.case == case) & single]
             ax.plot(f.speed_up, 100 * f.error_vs_reference, ls="none", marker="x",
                     color=line.get_color(), ms=7,
@@ -241,7 +255,8 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
     axes[0].set_ylabel("change vs CFL 0.2, coef 16 (%)")
     axes[-1].legend(fontsize=7)
     fig.suptitle("Time step: CFL 0.2 → 0.4 (×2), then coef 16 → 10 (×1.6); hollow: the "
-                 "reference's noise twin; black-edged: Verlet at CFL 0.2 (×2) and 0.3 (×3)\n"
+                 "reference's noise twin; black-edged: Verlet at CFL 0.2 (×2), 0.25 (×2.5), "
+                 "0.3 (×3) and their twins\n"
                  "×: Verlet with float32 pairs (its gain is in the wall time, not here); runs "
                  "that stopped are in the table only", fontsize=9)
     fig.tight_layout()

@@ -67,6 +67,17 @@ properties:
         enum: [predictor_corrector, verlet]
         default: predictor_corrector
         description: "time integration of every case (the scene's numerics.integrator): predictor_corrector (the paper) or verlet (one rate evaluation per step: about half the cost; README, Time step and integrator)"
+      cfl:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.2
+        description: "Courant number of every case's time step (the scene's numerics.cfl; the paper: 0.2); the cost of a simulated second scales with 1/cfl (README, Time step and integrator)"
+      pair_precision:
+        type: string
+        enum: [float64, float32]
+        default: float64
+        description: "arithmetic of the fluid-fluid pair terms of every case (the scene's numerics.pair_precision): float32 is about 1.1x faster per step (README, Time step and integrator)"
   analysis:
     type: object
     additionalProperties: false

@@ -240,15 +240,17 @@ def armour_blocks(*, toe_x: float = 3.62, mound_height: float = 0.181, slope: fl
 
 def breakwater_from_config(config: dict, d: float, H: float, **overrides) -> Scene:
     """:func:`composite_breakwater` from a study config (keys ``geometry``, ``waves.period``,
-    ``resolution.dx``, ``resolution.end_time``, ``resolution.integrator``; missing keys take the
-    paper's values)."""
+    ``resolution.dx``, ``resolution.end_time`` and the numerics ``resolution.integrator``,
+    ``resolution.cfl``, ``resolution.pair_precision``; missing keys take the paper's values)."""
     geometry = _merge(PAPER_GEOMETRY, config.get("geometry"))
     period = config.get("waves", {}).get("period", 1.3)
     resolution = config.get("resolution", {})
     kwargs = dict(geometry)
     kwargs["end_time"] = resolution.get("end_time", 40.0)
-    if "integrator" in resolution:
-        kwargs["numerics"] = {"integrator": resolution["integrator"]}
+    numerics = {k: resolution[k] for k in ("integrator", "cfl", "pair_precision")
+                if k in resolution}
+    if numerics:
+        kwargs["numerics"] = numerics
     kwargs.update(overrides)
     dx = kwargs.pop("dx", resolution.get("dx", 3.97e-3))
     return composite_breakwater(d, H, period, dx, **kwargs)
