@@ -99,4 +99,4 @@ def test_study_config_chooses_the_integrator_of_every_case():
     fast = yaml.safe_load((Path(__file__).parents[1] / "config" / "fast.yaml").read_text())
     scene = breakwater_from_config(config(**fast["resolution"]), 0.326, 0.12, warn=False)
     assert (scene.numerics.integrator, scene.numerics.cfl, scene.numerics.pair_precision) == (
-        "verlet", 0.25, "float32")
+        "verlet", 0.3, "float32")

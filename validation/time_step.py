@@ -193,8 +193,8 @@ def markdown(df: pd.DataFrame) -> str:
             v, e = by_q.value.get(q, np.nan), by_q.error_vs_reference.get(q, np.nan)
             if not np.isfinite(v):
                 cells.append("–")
-            elif (cfl, coef, integrator, precision) == REFERENCE:
-                cells.append(f"{v:.3g}")
+            elif (cfl, coef, integrator, precision) == REFERENCE or not np.isfinite(e):
+                cells.append(f"{v:.3g}")  # the reference, or a run without one at its dx
             else:
                 cells.append(f"{v:.3g} ({100 * e:+.0f} %)")
         row = g.iloc[0]
@@ -204,8 +204,10 @@ def markdown(df: pd.DataFrame) -> str:
             lines.append(f"| {case} | {dx:g} | {label} | {cfl:g} | {coef:g} | – | – | – | – | "
                          f"{row.status} |" + " |" * (len(QUANTITIES) - 1))
             continue
+        ratios = (f"{row.speed_up:.2f}× | {row.wall_ratio:.2f}×" if np.isfinite(row.speed_up)
+                  else "– | –")
         lines.append(f"| {case} | {dx:g} | {label} | {cfl:g} | {coef:g} | {int(row.steps):,} | "
-                     f"{row.speed_up:.2f}× | {row.wall_ratio:.2f}× | {int(row.escaped)}"
+                     f"{ratios} | {int(row.escaped)}"
                      + (f" ({row.escaped_kinds})" if isinstance(row.escaped_kinds, str)
                         and row.escaped_kinds else "") + " | "
                      + " | ".join(cells) + " |")
