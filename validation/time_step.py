@@ -221,41 +221,64 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
     style.apply()
     quantities = [q for q in QUANTITIES if q != "fmax_lowpass"]
     fig, axes = plt.subplots(1, len(quantities), figsize=(11, 3.0), sharey=True)
-    cases = sorted(df.case.unique())
-    markers = dict(zip(cases, "osD^v"))
+    # one series per case and spacing (a case run at several dx is several series)
+    series = sorted({(c, float(d)) for c, d in zip(df.case, df.dx_m)})
+    markers = dict(zip(series, "osD^v<>ph"))
     for ax, q in zip(axes, quantities):
         g = df[df.quantity == q]
         twin = _is(g, TWIN)
         verlet = (g.integrator == VERLET) & (g.pair_precision == F64)
         single = g.pair_precision == F32
-        for case in cases:
-            c = g[(g.case == case) & ~twin & ~verlet & ~single].sort_values("speed_up")
-            line, = ax.plot(c.speed_up, 100 * c.error_vs_reference, marker=markers[case],
-                            label=case)
-            t = g[(g.case == case) & twin]
-            ax.plot(t.speed_up, 100 * t.error_vs_reference, ls="none", marker=markers[case],
+        labelled = set()
+
+        def once(label, rows):
+            """The legend label of a marker kind, on its first non-empty use on this axis."""
+            if rows.empty or label in labelled:
+                return None
+            labelled.add(label)
+            return label
+
+        for key in series:
+            case, dx = key
+            here = (g.case == case) & np.isclose(g.dx_m, dx)
+            if not g[here].error_vs_reference.notna().any():
+                continue  # no reference at this dx
+            c = g[here & ~twin & ~verlet & ~single].sort_values("speed_up")
+            line, = ax.plot(c.speed_up, 100 * c.error_vs_reference, marker=markers[key],
+                            label=f"{case} ({1000 * dx:g} mm)")
+            t = g[here & twin]
+            ax.plot(t.speed_up, 100 * t.error_vs_reference, ls="none", marker=markers[key],
                     mfc="none", mec=line.get_color(),
-                    label="noise twin (CFL 0.2001)" if case == cases[-1] else None)
-            v = g[(g.case == case) & verlet]
-            ax.plot(v.speed_up, 100 * v.error_vs_reference, ls="none", marker=markers[case],
+                    label=once("noise twin (CFL 0.2001)", t))
+            v = g[here & verlet]
+            ax.plot(v.speed_up, 100 * v.error_vs_reference, ls="none", marker=markers[key],
                     mfc=line.get_color(), mec="k", ms=8,
-                    label="Verlet, CFL 0.2 / 0.25 / 0.3 (+ twins)" if case == cases[-1]
-                    else None)
-            f = g[(g.case == case) & single]
+                    label=once("Verlet, CFL 0.2 / 0.25 / 0.3 (+ twins)", v))
+            f = g[here & single]
             ax.plot(f.speed_up, 100 * f.error_vs_reference, ls="none", marker="x",
                     color=line.get_color(), ms=7,
-                    label="Verlet, float32 pairs" if case == cases[-1] else None)
+                    label=once("Verlet, float32 pairs", f))
         ax.axhline(0, color="k", lw=0.6)
         ax.set_ylim(*Y_RANGE)
         beyond = g[100 * g.error_vs_reference > Y_RANGE[1]]  # one impact can dominate a maximum
-        for _, row in beyond.iterrows():
+        for k, (_, row) in enumerate(beyond.iterrows()):
             ax.annotate(f"{row.case}\n{row.integrator}: {100 * row.error_vs_reference:+.0f} %",
-                        (row.speed_up, Y_RANGE[1]), xytext=(0, -18), textcoords="offset points",
-                        ha="center", fontsize=6, arrowprops=dict(arrowstyle="->", lw=0.6))
+                        (row.speed_up, Y_RANGE[1]), xytext=(0, -18 - 16 * k),
+                        textcoords="offset points", ha="center", fontsize=6,
+                        arrowprops=dict(arrowstyle="->", lw=0.6))
         ax.set_title(q, fontsize=9)
         ax.set_xlabel("speed-up (rate evaluations)")
     axes[0].set_ylabel("change vs CFL 0.2, coef 16 (%)")
-    axes[-1].legend(fontsize=7)
+    # one legend beside the panels: the case lines, then the marker kinds
+    handles, labels = [], []
+    for ax in axes:
+        for h_, l_ in zip(*ax.get_legend_handles_labels()):
+            if l_ not in labels:
+                handles.append(h_)
+                labels.append(l_)
+    order = sorted(range(len(labels)), key=lambda i: ("mm)" not in labels[i], i))
+    fig.legend([handles[i] for i in order], [labels[i] for i in order], fontsize=7,
+               loc="center left", bbox_to_anchor=(1.0, 0.5))
     fig.suptitle("Time step: CFL 0.2 → 0.4 (×2), then coef 16 → 10 (×1.6); hollow: the "
                  "reference's noise twin; black-edged: Verlet at CFL 0.2 (×2), 0.25 (×2.5), "
                  "0.3 (×3) and their twins\n"
@@ -263,7 +286,7 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
                  "that stopped are in the table only", fontsize=9)
     fig.tight_layout()
     for ext in ("png", "pdf"):
-        fig.savefig(f"{stem}.{ext}", dpi=150)
+        fig.savefig(f"{stem}.{ext}", dpi=150, bbox_inches="tight")
     plt.close(fig)
 
 
