@@ -4,8 +4,8 @@
 # two), a 1.5x longer step (CFL 0.3 instead of the paper's 0.2) and the pair loop in float32:
 # 3x fewer rate evaluations, each about 1.1x faster. On the breakwater's impact cases at
 # dx = 20 mm and the breaking one at 10 mm (10 s each) the force statistics stayed within the
-# noise twins' spread, the incident heights within 2 % at 20 mm (4 % low at 10 mm, one
-# run), and no particle was lost to the numerics; the paper's case projects to 3.9-4.5 h on
+# noise twins' spread, the incident heights within 2 % at 20 mm (4 % low at 10 mm, where a
+# noise twin alone moves it by 3 %), and no particle was lost to the numerics; the paper's case projects to 3.9-4.5 h on
 # 2 cores instead of about 12 h.
 # Keys not given here keep the values of the other files.
 resolution:

@@ -281,7 +281,7 @@ def test_escapes_are_counted_by_the_side_left_through_or_the_density():
 def test_a_splash_above_the_open_top_flies_on_and_comes_back():
     # the default: a particle above the domain is not escaped but falls under gravity alone
     # (nothing is within 2h of it) and rejoins the grid below the top
-    solver = tanks.still_tank(width=0.4, depth=0.2, dx=0.02)
+    solver = tanks.still_tank(width=0.4, depth=0.2, dx=0.02, max_escaped=-1)
     assert solver.params.open_top
     pid = int(solver.particle_id[0])
     solver.x[0], solver.z[0] = 0.2, solver.grid.z_max + 0.05
@@ -300,6 +300,11 @@ def test_a_splash_above_the_open_top_flies_on_and_comes_back():
     solver.run(t0 + 0.4)   # back down through the top of the grid
     i = int(np.flatnonzero(solver.particle_id == pid)[0])
     assert solver.z[i] < solver.grid.z_max and solver.escaped_total == 0
+    # above the open top a particle is out only by its x: through the end it flew over
+    j = int(np.flatnonzero(solver.active)[0])
+    solver.x[j], solver.z[j] = solver.grid.x_max + 0.1, solver.grid.z_max + 1.0
+    solver.step()
+    assert solver.escaped_by_kind["x_max"] == 1 and solver.escaped_by_kind["top"] == 0
 
 
 def test_non_finite_state_stops_the_run():

@@ -313,13 +313,15 @@ class Solver:
 
     def _escape_from_grid(self, idx: np.ndarray):
         """Escape particles that left the cell grid (the domain and a one-cell margin), one
-        event per side they left through: the top (splashes, jets), an end (overtopping water
-        behind a wall) or the bottom. A particle past a corner counts by its height."""
+        event per side they left through: the top (splashes, jets; only when it is closed), an
+        end (overtopping water behind a wall) or the bottom."""
         g = self.grid
         # the cell indices as neighbours.cell_ids computes them
         cx = np.floor((self.x[idx] - g.x_min) * (1.0 / g.size))
         cz = np.floor((self.z[idx] - g.z_min) * (1.0 / g.size))
-        top, bottom = cz >= g.nz, cz < 0
+        # past a corner a particle counts by its height, except above an open top: it is out
+        # only by its x there (a jet that flew over the domain's end)
+        top, bottom = (cz >= g.nz) & (not self.params.open_top), cz < 0
         beside = ~(top | bottom)
         sides = (("top", top, f"z > {g.z_max:.4g} m"), ("bottom", bottom, f"z < {g.z_min:.4g} m"),
                  ("x_max", beside & (cx >= g.nx), f"x > {g.x_max:.4g} m"),
