@@ -98,18 +98,13 @@ def run_one(out: Path, case: str, dx: float, cfl: float, coef: float, integrator
     return where
 
 
-def escaped(where: Path) -> int:
-    """Particles escaped by the end of the run (the forces file's last count)."""
+def escaped(where: Path) -> tuple[int, str]:
+    """Particles escaped by the end of the run (the forces file's last count) and the count
+    by kind, e.g. "x_max 1, bottom 1" ("" when none, or in files written before the kinds)."""
     with xr.open_dataset(where / "forces.nc", decode_timedelta=False) as ds:
-        return int(ds.escaped_particles.values[-1])
-
-
-def escaped_kinds(where: Path) -> str:
-    """The escapes by kind, e.g. "x_max 1, bottom 1" ("" when none or not recorded: files
-    written before the kinds were)."""
-    with xr.open_dataset(where / "forces.nc", decode_timedelta=False) as ds:
-        return ", ".join(f"{k} {int(ds.attrs[f'escaped_{k}'])}" for k in ESCAPE_KINDS
-                         if int(ds.attrs.get(f"escaped_{k}", 0)) > 0)
+        kinds = ", ".join(f"{k} {int(ds.attrs[f'escaped_{k}'])}" for k in ESCAPE_KINDS
+                          if int(ds.attrs.get(f"escaped_{k}", 0)) > 0)
+        return int(ds.escaped_particles.values[-1]), kinds
 
 
 def failed_rows(where: Path) -> list[dict]:
@@ -141,14 +136,15 @@ def table(out: Path) -> pd.DataFrame:
         data = yaml.safe_load((path.parent.parent / "scene.yaml").read_text())["numerics"]
         run = s["run"]
         integrator = data.get("integrator", PC)
+        n_escaped, kinds = escaped(path.parent.parent)
         base = {"case": s["case"]["id"], "dx_m": run["dx_m"], "cfl": float(data["cfl"]),
                 "sound_speed_coef": float(data["sound_speed_coef"]), "integrator": integrator,
                 "pair_precision": data.get("pair_precision", F64),
                 "n_fluid": run["n_fluid"], "steps": run["steps"],
                 "particle_steps": run["n_fluid"] * run["steps"],
                 "evaluations": run["n_fluid"] * run["steps"] * EVALUATIONS[integrator],
-                "wall_seconds": run["wall_seconds"], "escaped": escaped(path.parent.parent),
-                "escaped_kinds": escaped_kinds(path.parent.parent), "status": "ok"}
+                "wall_seconds": run["wall_seconds"], "escaped": n_escaped,
+                "escaped_kinds": kinds, "status": "ok"}
         for name, value in run_quantities(s).items():
             rows.append({**base, "quantity": name, "unit": UNITS[name],
                          "value": np.nan if value is None else float(value)})

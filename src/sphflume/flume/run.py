@@ -383,11 +383,10 @@ class FlumeRun:
             info["paddle_datum_shift"] = after - before
             self.paddle_datum += after - before
         info["dropped"] = int(info["dropped"])
+        # the coarse phase's escapes by kind (its escaped particles are the ones dropped)
+        info["escaped_by_kind"] = dict(old.escaped_by_kind)
         self.refine_info = info
         self.refined = True
-        # the escapes by kind go on counting over both phases (the coarse ones are dropped
-        # at the split: refine_info's "dropped")
-        fine.escaped_by_kind.update(old.escaped_by_kind)
         self.solver = fine
         if self.log:
             self.log(f"split {info['n_coarse'] - info['dropped']} particles into {k} at t = "
@@ -440,7 +439,7 @@ class FlumeRun:
             "sphflume_version": __version__, "git_revision": git_revision(),
             "physics_hash": physics_hash(), "still_water_level_m": sc.water_level,
             "escaped_total": s.escaped_total, "complete": True,
-            **{f"escaped_{kind}": s.escaped_by_kind[kind] for kind in ESCAPE_KINDS},
+            **self._escaped_by_kind(),
             "still_water_surface_length_m": self.surface_length,
             "paddle_gauge_datum_m": self.paddle_datum,
         }
@@ -452,6 +451,14 @@ class FlumeRun:
             meta.update(wave_height_m=sc.paddle.wave.target_height,
                         wave_period_s=sc.paddle.wave.target_period, depth_m=sc.paddle_depth())
         return meta
+
+    def _escaped_by_kind(self) -> dict:
+        """netCDF attributes escaped_<kind>: both phases of a refined run (the coarse phase's
+        escapes are dropped at the split, as in the escaped_particles series)."""
+        s = self.solver
+        coarse = self.refine_info.get("escaped_by_kind", {})
+        return {f"escaped_{kind}": s.escaped_by_kind[kind] + int(coarse.get(kind, 0))
+                for kind in ESCAPE_KINDS}
 
     def _refinement_metadata(self) -> dict:
         """netCDF attributes of the refinement: split time, both resolutions, counts."""
