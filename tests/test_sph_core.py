@@ -312,3 +312,35 @@ def test_non_finite_state_stops_the_run():
     solver.rho[3] = np.nan
     with pytest.raises(SimulationError, match="non-finite"):
         solver.step()
+
+
+def test_time_step_bounds_equal_the_per_particle_minima():
+    # computed as two max-reductions; sqrt and division are correctly rounded (monotone), so
+    # the result must be the per-particle minimum of Monaghan & Kos (1999) to the last bit
+    from sphflume.sph.equations import acceleration_magnitude_min_dt
+
+    rng = np.random.default_rng(7)
+    n, h = 1001, 0.013
+    ax, az = rng.normal(0.0, 30.0, n), rng.normal(-9.81, 30.0, n)
+    c, visc = 20.0 + 5.0 * rng.random(n), rng.random(n)
+    ax[5] = az[5] = 0.0                                 # a particle without force: no bound
+    f = np.hypot(ax, az)
+    dt_force, dt_cv = acceleration_magnitude_min_dt(n, ax, az, c, visc, h)
+    assert dt_force == np.min(np.sqrt(h / f[f > 0.0]))
+    assert dt_cv == np.min(h / (c + visc))
+    zero = np.zeros(3)
+    assert acceleration_magnitude_min_dt(3, zero, zero, c[:3], zero, h)[0] == 1e30
+    assert acceleration_magnitude_min_dt(0, ax, az, c, visc, h) == (1e30, 1e30)
+
+
+def test_state_flags_count_density_outliers_and_broken_particles():
+    from sphflume.sph.integrator import state_flags
+
+    x, z, u, w = (np.zeros(6) for _ in range(4))
+    rho = np.full(6, 1000.0)
+    assert state_flags(6, x, z, u, w, rho, 900.0, 1100.0) == (0, 0)
+    rho[1], rho[2] = 1200.0, -1.0        # above the limit; negative: outside and broken
+    u[3], z[4] = np.inf, np.nan          # broken
+    rho[5] = np.nan                      # broken (and not "outside": NaN compares false)
+    assert state_flags(6, x, z, u, w, rho, 900.0, 1100.0) == (2, 4)
+    assert state_flags(2, x, z, u, w, rho, 900.0, 1100.0) == (1, 0)   # only the first n

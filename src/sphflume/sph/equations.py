@@ -650,12 +650,18 @@ def shepard_density(n, x, z, rho, mass, cell, cell_start, nx, nz, h,
 
 @njit(cache=True, parallel=True)
 def acceleration_magnitude_min_dt(n, ax, az, c, visc_max, h):
-    """Monaghan & Kos (1999) time-step bounds: (min_a sqrt(h/|f_a|), min_a h/(c_a + visc_max_a))."""
-    dt_force = 1e30
-    dt_cv = 1e30
+    """Monaghan & Kos (1999) time-step bounds: (min_a sqrt(h/|f_a|), min_a h/(c_a + visc_max_a)).
+
+    Computed as sqrt(h / sqrt(max_a |f_a|^2)) and h / max_a (c_a + visc_max_a): square root and
+    division are correctly rounded, hence monotone, so these are the same numbers to the last
+    bit, from two max-reductions without a square root or a division per particle (which LLVM
+    vectorises). 1e30 where there is no particle (or no force).
+    """
+    f2_max = 0.0
+    cv_max = 0.0
     for a in prange(n):
-        fa = math.sqrt(ax[a] * ax[a] + az[a] * az[a])
-        if fa > 0.0:
-            dt_force = min(dt_force, math.sqrt(h / fa))
-        dt_cv = min(dt_cv, h / (c[a] + visc_max[a]))
+        f2_max = max(f2_max, ax[a] * ax[a] + az[a] * az[a])
+        cv_max = max(cv_max, c[a] + visc_max[a])
+    dt_force = math.sqrt(h / math.sqrt(f2_max)) if f2_max > 0.0 else 1e30
+    dt_cv = h / cv_max if cv_max > 0.0 else 1e30
     return dt_force, dt_cv

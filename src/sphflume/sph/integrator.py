@@ -84,11 +84,18 @@ def first_nonfinite(n, x, z, u, w, rho):
     return -1
 
 
-@njit(cache=True)
-def count_outside(n, values, lo, hi):
-    """How many of the first n values lie outside [lo, hi] (density limits)."""
-    count = 0
-    for i in range(n):
-        if values[i] < lo or values[i] > hi:
-            count += 1
-    return count
+@njit(cache=True, parallel=True)
+def state_flags(n, x, z, u, w, rho, lo, hi):
+    """(how many densities lie outside [lo, hi], how many particles have a non-finite state or
+    a density <= 0) over the first n particles: the guard's fast path, one parallel pass
+    (the solver looks for which, serially, only when either count is not 0)."""
+    outside = 0
+    bad = 0
+    for i in prange(n):
+        r = rho[i]
+        if r < lo or r > hi:
+            outside += 1
+        if not (math.isfinite(x[i]) and math.isfinite(z[i]) and math.isfinite(u[i])
+                and math.isfinite(w[i]) and math.isfinite(r) and r > 0.0):
+            bad += 1
+    return outside, bad

@@ -521,7 +521,9 @@ class Solver:
         n = self.n_active
         prm = self.params
         lo, hi = prm.density_limits
-        if integrator.count_outside(n, self.rho, lo * prm.rest_density, hi * prm.rest_density):
+        outside, bad = integrator.state_flags(n, self.x, self.z, self.u, self.w, self.rho,
+                                              lo * prm.rest_density, hi * prm.rest_density)
+        if outside:
             out = np.flatnonzero((self.rho[:n] < lo * prm.rest_density)
                                  | (self.rho[:n] > hi * prm.rest_density))
             # as DualSPHysics does with its density limits: the particle is taken out of the
@@ -534,8 +536,8 @@ class Solver:
                 f"t = {self.time:.6g} s, step {self.step_count}: fluid mass drift: "
                 f"{total_mass:.12g} kg/m now, {self._initial_mass:.12g} kg/m at the start",
                 {"time": self.time, "step": self.step_count})
-        bad = integrator.first_nonfinite(n, self.x, self.z, self.u, self.w, self.rho)
-        if bad >= 0:
+        # (the density escape above zeroes the velocities it takes out: look again)
+        if bad and integrator.first_nonfinite(n, self.x, self.z, self.u, self.w, self.rho) >= 0:
             finite = np.isfinite(self.x[:n]) & np.isfinite(self.z[:n]) & np.isfinite(
                 self.u[:n]) & np.isfinite(self.w[:n]) & np.isfinite(self.rho[:n]) & (
                 self.rho[:n] > 0)
