@@ -68,7 +68,17 @@ def test_config_convergence_block_is_checked(config):
     text = str(err.value)
     assert "convergence.cases[0]: 'd0.3_H0.1' is not a case id" in text
     assert "convergence.dx: [0.02, 0.02] repeats a value" in text
-    assert "convergence.end_time: 5 s ends before analysis.window" in text
+    assert "convergence.end_time: 5 s ends before the convergence runs' window [6" in text
+    # a window of their own: checked against their end time (or the study's)
+    bad["convergence"] = {"cases": [], "dx": [0.02], "end_time": 12.0, "window": [6.0, 16.0]}
+    with pytest.raises(ConfigError, match=r"convergence.end_time: 12 s ends before the "
+                       r"convergence runs' window \[6.0, 16.0\] \(allowed: end_time >= 16 s\)"):
+        validate_config(copy.deepcopy(bad))
+    bad["convergence"] = {"cases": [], "dx": [0.02], "window": [9.0, 7.0]}
+    with pytest.raises(ConfigError, match=r"convergence.window: \[9.0, 7.0\] does not start"):
+        validate_config(copy.deepcopy(bad))
+    bad["convergence"] = {"cases": [], "dx": [0.02], "window": [6.0, 16.0], "end_time": 16.0}
+    assert validate_config(bad)["convergence"]["directory"] == "results/convergence"
 
 
 def test_speed_against_error_figure_is_drawn(tmp_path):

@@ -90,3 +90,21 @@ def test_changing_one_case_reruns_only_that_case_and_aggregates(root, workdir):
     assert "figure_fig09" not in rules and "figure_fig13" not in rules
     # (`--list-changes params` is not used: in Snakemake 9.27 it lists files of unchanged
     # jobs too, even right after a run, while the dry run's job list is exact.)
+
+
+def test_a_second_convergence_study_lives_beside_the_first(root, workdir):
+    # config/convergence_fine.yaml's keys on the tiny config: its own directory (runs, logs,
+    # benchmarks) and its own window, passed to the analysis of its runs only
+    wd, config = workdir
+    overlay = wd / "fine.yaml"
+    overlay.write_text(yaml.safe_dump({"convergence": {
+        "cases": ["d0.326_H0.12"], "dx": [0.02, 0.014], "end_time": 16.0,
+        "window": [6.0, 16.0], "directory": "results/convergence_fine"}}))
+    text = _snakemake(root, wd, "-n", "-p", "convergence", "--configfile", str(config),
+                      str(overlay))
+    jobs = Counter(rule for rule, _ in _jobs(text))
+    assert jobs["convergence_simulate"] == 2 and jobs["convergence"] == 1, jobs
+    outputs = set(re.findall(r"results/\S+", text))
+    assert "results/convergence_fine/d0.326_H0.12/dx14mm/forces.nc" in outputs
+    assert "results/logs/convergence_fine/simulate/d0.326_H0.12_dx14mm.log" in outputs
+    assert not any(p.startswith("results/convergence/") for p in outputs)

@@ -134,10 +134,15 @@ def _cross_checks(config: dict, errors: list[str]) -> None:
     if len(set(conv["dx"])) != len(conv["dx"]):
         errors.append(f"convergence.dx: {short_repr(conv['dx'])} repeats a value (allowed: "
                       "distinct spacings)")
-    conv_end = conv.get("end_time")
-    if conv_end is not None and end > conv_end:
-        errors.append(f"convergence.end_time: {conv_end:g} s ends before analysis.window "
-                      f"{window} (allowed: end_time >= {end:g} s)")
+    conv_window = conv.get("window", config["analysis"]["window"])
+    conv_end = conv.get("end_time", end_time)
+    if "window" in conv and not conv_window[0] < conv_window[1]:
+        errors.append(f"convergence.window: {short_repr(conv_window)} does not start before it "
+                      f"ends (allowed: start < end)")
+    if ("window" in conv or "end_time" in conv) and conv_end < conv_window[1]:
+        key = "convergence.end_time" if "end_time" in conv else "resolution.end_time"
+        errors.append(f"{key}: {conv_end:g} s ends before the convergence runs' window "
+                      f"{short_repr(conv_window)} (allowed: end_time >= {conv_window[1]:g} s)")
 
 
 def validate_config(config, source: str = "config") -> dict:

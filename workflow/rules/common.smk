@@ -1,4 +1,5 @@
 # Config validation (defaults filled in) and the case table shared by every rule.
+import os
 import re
 
 from sphflume.study import cases_from_config, validate_config

@@ -1,10 +1,16 @@
 # Speed against error (issue #7): `snakemake convergence` re-runs config `convergence.cases`
 # at each `convergence.dx` (same scene, same analysis; only dx, and optionally end_time,
-# change), then tabulates cost and error (sphflume.analysis.convergence) and draws the
-# speed-against-error figure. Runs live in results/convergence/{case}/dx{mm}mm/; the default
-# study (rule all) does not depend on them.
+# change, and the statistics window if `convergence.window` is set), then tabulates cost and
+# error (sphflume.analysis.convergence) and draws the speed-against-error figure. Runs live in
+# {convergence.directory}/{case}/dx{mm}mm/ (default results/convergence; an overlay config
+# with its own directory keeps a second study beside the first); the default study (rule
+# all) does not depend on them.
 CONV = config["convergence"]
-CONV_DIR = "results/convergence"
+CONV_DIR = CONV.get("directory", "results/convergence").rstrip("/")
+CONV_TAG = os.path.basename(CONV_DIR)  # logs and benchmarks: results/logs/{CONV_TAG}/...
+#: the analysis settings of these runs: the study's, with the convergence window if given
+CONV_ANALYSIS = dict(config["analysis"], **({"window": CONV["window"]} if "window" in CONV
+                                            else {}))
 #: "25" -> 0.025: dx in mm as the wildcard (a string id, no float wildcards)
 CONV_DX = {f"{1000 * float(dx):g}": float(dx) for dx in CONV["dx"]}
 CONV_RUNS = [(c, mm) for c in CONV["cases"] for mm in CONV_DX]
@@ -32,7 +38,7 @@ use rule scene as convergence_scene with:
         resolution=convergence_resolution,
         snapshots=stable(config["snapshots"]),
     log:
-        "results/logs/convergence/scene/{case}_dx{dx_mm}mm.log",
+        f"results/logs/{CONV_TAG}/scene/{{case}}_dx{{dx_mm}}mm.log",
 
 
 use rule simulate as convergence_simulate with:
@@ -42,9 +48,9 @@ use rule simulate as convergence_simulate with:
         forces=f"{CONV_DIR}/{{case}}/dx{{dx_mm}}mm/forces.nc",
         snapshots=f"{CONV_DIR}/{{case}}/dx{{dx_mm}}mm/snapshots.nc",
     log:
-        "results/logs/convergence/simulate/{case}_dx{dx_mm}mm.log",
+        f"results/logs/{CONV_TAG}/simulate/{{case}}_dx{{dx_mm}}mm.log",
     benchmark:
-        "results/benchmarks/convergence/{case}_dx{dx_mm}mm.tsv"
+        f"results/benchmarks/{CONV_TAG}/{{case}}_dx{{dx_mm}}mm.tsv"
 
 
 use rule analyse as convergence_analyse with:
@@ -54,8 +60,14 @@ use rule analyse as convergence_analyse with:
         per_wave=f"{CONV_DIR}/{{case}}/dx{{dx_mm}}mm/per_wave.csv",
         summary=f"{CONV_DIR}/{{case}}/dx{{dx_mm}}mm/summary.json",
         summary_csv=f"{CONV_DIR}/{{case}}/dx{{dx_mm}}mm/summary.csv",
+    params:
+        case=case_params,
+        series=lambda wildcards: list(CASES[wildcards.case].series),
+        geometry=stable(config["geometry"]),
+        period=config["waves"]["period"],
+        analysis=stable(CONV_ANALYSIS),
     log:
-        "results/logs/convergence/analyse/{case}_dx{dx_mm}mm.log",
+        f"results/logs/{CONV_TAG}/analyse/{{case}}_dx{{dx_mm}}mm.log",
 
 
 rule convergence:
@@ -72,6 +84,6 @@ rule convergence:
     conda:
         "../../envs/sphflume.yaml"
     log:
-        "results/logs/convergence/convergence.log",
+        f"results/logs/{CONV_TAG}/convergence.log",
     script:
         "../scripts/convergence.py"

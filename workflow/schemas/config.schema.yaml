@@ -108,6 +108,13 @@ properties:
       cases: {type: array, items: {type: string}, default: [], description: case ids from cases (or grid)}
       dx: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.1}, default: [], description: particle spacings, m}
       end_time: {type: number, exclusiveMinimum: 0, description: "simulated time, s (default: resolution.end_time)"}
+      window:
+        type: array
+        items: {type: number, minimum: 0}
+        minItems: 2
+        maxItems: 2
+        description: "statistics window [start, end] of these runs, s (default: analysis.window)"
+      directory: {type: string, minLength: 1, default: results/convergence, description: "where the runs, the table and the figure go (a second study beside the first)"}
   resources:
     type: object
     additionalProperties: false
