@@ -40,7 +40,8 @@ analysis:
   lowpass_hz: 10.0       # zero-phase low-pass cutoff for the filtered maxima
 
 snapshots:               # particle snapshots for Figs 6-9, 15-17 (instants of the force maxima)
-  periods: 1.0           # window over the last `periods` wave periods of the run
+  periods: 2.0           # window over the last `periods` wave periods of the run (2: it holds
+                         # the last whole wave of the analysis window, whose maxima the figures show)
   interval: 0.02         # s between snapshots
 
 resources:

@@ -228,7 +228,7 @@ def test_load_config_fills_defaults_and_names_bad_keys(root, tmp_path):
     assert config["geometry"]["toe_x"] == pytest.approx(3.62)
     # the tiny config's first case belongs to both series (tests/data/tiny_config.yaml)
     assert config["cases"][0]["series"] == ["depth", "height"]
-    assert config["snapshots"]["periods"] == 1.0
+    assert config["snapshots"]["periods"] == 2.0
     bad = tmp_path / "bad.yaml"
     bad.write_text("cases: [{id: a, d: 0.3, H: 0.1}]\nresolution: {dx: 4e-3}\n")
     with pytest.raises(ConfigError) as info:

@@ -97,7 +97,7 @@ properties:
     default: {}
     description: particle snapshots for the figures at the force maxima (dense window at the end)
     properties:
-      periods: {type: number, exclusiveMinimum: 0, default: 1.0, description: "snapshot window length before end_time, in wave periods"}
+      periods: {type: number, exclusiveMinimum: 0, default: 2.0, description: "snapshot window length before end_time, in wave periods (2: it holds a whole wave, whatever the phase of the run end)"}
       interval: {type: number, exclusiveMinimum: 0, default: 0.02, description: "time between snapshots, s"}
   convergence:
     type: object
