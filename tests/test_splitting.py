@@ -197,13 +197,15 @@ def test_split_daughters_are_in_the_fluid_and_the_snapshot_ids(tmp_path):
 
 # --------------------------------------------------------------------- checkpoint / resume
 def _flume_with_refinement(tmp_path, split_time, end_time=0.3, checkpoint=0.1,
-                           integrator="predictor_corrector"):
+                           integrator="predictor_corrector", cfl=None):
     doc = scene_to_dict(flat_flume(0.2, 0.04, 1.0, 0.04, length=1.2, end_time=end_time,
                                    warn=False))
     doc["refinement"] = {"split_time": split_time, "daughters": 4}
     doc["physics"]["settle_time"] = 0.0
     doc["run"]["checkpoint_interval"] = checkpoint
     doc["numerics"]["integrator"] = integrator
+    if cfl is not None:
+        doc["numerics"]["cfl"] = cfl
     scene = scene_from_dict(doc, warn=False)
     return write_scene(scene, tmp_path / "flume.yaml")
 
@@ -241,6 +243,19 @@ def test_resume_across_the_split_gives_the_same_series(tmp_path, split_time, sto
     assert abs(v[i + 1] - v[i]) < 5 * np.max(np.abs(np.diff(v[: i])))
 
 
+@pytest.mark.parametrize("cfl, fine_cfl", [(0.3, 0.2), (0.15, 0.15)])
+def test_the_fine_phase_runs_at_most_at_the_refinement_cfl(tmp_path, cfl, fine_cfl):
+    # the split state lost particles to the density limits at CFL 0.3 with Verlet (the
+    # breakwater under waves, docs/refinement.md): after the split the CFL number is capped
+    path = _flume_with_refinement(tmp_path, 0.05, end_time=0.08, integrator="verlet", cfl=cfl)
+    job = FlumeRun(path, tmp_path / "run" / "forces.nc", progress=False)
+    assert job.solver.params.cfl == cfl
+    job.run()
+    assert job.refined and job.solver.params.cfl == fine_cfl and job.solver.params.dx == 0.02
+    ds = xr.open_dataset(tmp_path / "run" / "forces.nc", decode_timedelta=False)
+    assert ds.attrs["refinement_cfl_fine"] == fine_cfl
+
+
 # --------------------------------------------------------------------- scene fields
 def _tank_doc(**refinement):
     # probes and panel laid out for the fine dx (a coarse panel fails the fine spacing check)
@@ -257,6 +272,8 @@ def _tank_doc(**refinement):
     ({"split_time": -0.5}, "refinement.split_time", "> 0"),
     ({"daughters": 4}, "refinement", "split_time"),
     ({"split_time": 0.5, "factor": 2}, "refinement", "factor"),
+    ({"split_time": 0.5, "max_cfl": 0.0}, "refinement.max_cfl", "> 0"),
+    ({"split_time": 0.5, "max_cfl": 1.5}, "refinement.max_cfl", "<= 1"),
 ])
 def test_bad_refinement_fields_are_named(refinement, field, allowed):
     with pytest.raises(SceneError) as info:

@@ -73,13 +73,15 @@ def fine_solver(scene, coarse_params, fluid: dict, motions, threads, time: float
     """A solver at the fine spacing of ``scene.refinement`` for the given fluid arrays.
 
     ``fluid`` holds x, z, u, w, rho, mass (and optionally tau_xx, tau_xz, tau_zz); parameters
-    are ``coarse_params`` with dx replaced by the fine spacing and the escape limit scaled by
-    the number of daughters; walls are regenerated at the fine spacing.
+    are ``coarse_params`` with dx replaced by the fine spacing, the CFL number capped at
+    ``refinement.max_cfl`` and the escape limit scaled by the number of daughters; walls are
+    regenerated at the fine spacing.
     """
     k = scene.refinement.daughters
     dx_fine = fine_spacing(coarse_params.dx, k)
     limit = coarse_params.max_escaped
     params = dataclasses.replace(coarse_params, dx=dx_fine,
+                                 cfl=scene.refinement.fine_cfl(coarse_params.cfl),
                                  max_escaped=limit * k if limit >= 0 else limit)
     walls = scene_walls(scene, dx=dx_fine)
     box = scene.domain

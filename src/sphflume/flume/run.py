@@ -467,6 +467,7 @@ class FlumeRun:
         out = {"refinement_split_time_s": ref.split_time, "refinement_daughters": ref.daughters,
                "refinement_dx_coarse_m": self.scene.numerics.dx,
                "refinement_dx_fine_m": ref.fine_dx(self.scene.numerics.dx),
+               "refinement_cfl_fine": ref.fine_cfl(self.scene.numerics.cfl),
                "refinement_done": self.refined}
         if self.refined:
             out.update(refinement_time_s=info["time"], refinement_step=info["step"],

@@ -1058,7 +1058,8 @@ def _resolve_refinement(raw, raw_run, errors) -> Refinement | None:
     if raw is None:
         return None
     refinement = Refinement(split_time=float(raw["split_time"]),
-                            daughters=int(raw.get("daughters", 4)))  # 4.0 is an integer
+                            daughters=int(raw.get("daughters", 4)),  # 4.0 is an integer
+                            max_cfl=float(raw.get("max_cfl", Refinement.max_cfl)))
     end_time = float(raw_run["end_time"])
     if not refinement.split_time < end_time:
         errors.append(f"refinement.split_time: {refinement.split_time:g} s is not before "
@@ -1169,7 +1170,8 @@ def scene_to_dict(scene: Scene) -> dict:
                                  for f in fields(OpenBox)}
     if scene.refinement is not None:  # absent (not null) without one: old scenes dump as before
         out["refinement"] = {"split_time": scene.refinement.split_time,
-                             "daughters": scene.refinement.daughters}
+                             "daughters": scene.refinement.daughters,
+                             "max_cfl": scene.refinement.max_cfl}
     r = scene.run
     out["run"] = {
         "end_time": r.end_time, "force_rate": r.force_rate, "probe_rate": r.probe_rate,

@@ -497,6 +497,14 @@ class Refinement:
 
     split_time: float
     daughters: int = 4
+    #: largest CFL number after the split: the fine phase runs at min(numerics.cfl, max_cfl)
+    #: (the split state lost particles to the density limits at CFL 0.3 with Verlet, in the
+    #: breakwater under waves; at 0.2 it did not; docs/refinement.md)
+    max_cfl: float = 0.2
+
+    def fine_cfl(self, cfl: float) -> float:
+        """CFL number of the fine phase for a run at ``cfl``: min(cfl, max_cfl)."""
+        return min(cfl, self.max_cfl)
 
     def fine_dx(self, dx: float) -> float:
         """Particle spacing after the split (m): dx / sqrt(daughters) (dx / 2 for 4)."""

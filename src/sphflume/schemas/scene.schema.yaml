@@ -151,6 +151,12 @@ properties:
         enum: [2, 3, 4]
         default: 4
         description: "daughters per particle: 4 (square, dx/2), 2 (diagonal pair, dx/sqrt 2) or 3 (triangle, dx/sqrt 3)"
+      max_cfl:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.2
+        description: "largest CFL number of the fine phase (it runs at min(numerics.cfl, max_cfl)): the split state is not stable at the 0.3 of config/fast.yaml (docs/refinement.md)"
   run:
     type: object
     additionalProperties: false
