@@ -48,6 +48,9 @@ def test_second_order_data_give_order_two_and_exact_relative_errors():
 def test_observed_order_is_nan_without_convergence():
     assert math.isnan(observed_order([0.03, 0.02, 0.01], [1.0, 3.0, 2.0]))  # error does not shrink
     assert math.isnan(observed_order([0.02, 0.01], [1.0, 2.0]))  # too few runs
+    # errors 0.5, 0.05, 0.2 against the finest: a fit would give p > 0, but they go up at the
+    # third refinement (the fine study's impact case looked like this: noise, no order)
+    assert math.isnan(observed_order([0.02, 0.014, 0.01, 0.007], [1.5, 1.05, 1.2, 1.0]))
     assert observed_order([0.04, 0.02, 0.01], [1 + 0.04**1 - 0.01, 1 + 0.02 - 0.01, 1.0]) \
         == pytest.approx(np.polyfit(np.log([0.04, 0.02]), np.log([0.03, 0.01]), 1)[0])
 

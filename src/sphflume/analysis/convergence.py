@@ -8,7 +8,8 @@ Output: one row per (case, dx, quantity) with the run's cost and its error
 
 and per (case, quantity) the observed order of convergence p, from a least-squares fit of
 log |q(dx) - q(dx_finest)| against log dx over the coarser runs (|e| ~ C dx^p); with fewer than
-two coarser runs, or errors that do not shrink with dx, no order is given (NaN).
+two coarser runs, or errors that do not shrink at every refinement, no order is given (NaN):
+a fit through errors that go up and down with dx measures the noise, not an order.
 
 Quantities (N per metre of wall; m for the height):
 
@@ -67,7 +68,8 @@ def paper_quantities(d: float, H: float, paper_dir=None) -> dict[str, float | No
 
 def observed_order(dx, values) -> float:
     """p of |q(dx) - q(dx_min)| ~ C dx^p, least squares in log-log over the runs coarser than
-    the finest; NaN with fewer than two of them, a zero error, or p <= 0 (no convergence)."""
+    the finest; NaN with fewer than two of them, a zero error, errors that do not shrink
+    strictly from each dx to the next finer one (noise, not convergence), or p <= 0."""
     dx = np.asarray(dx, dtype=float)
     values = np.asarray(values, dtype=float)
     ok = np.isfinite(values)
@@ -78,6 +80,9 @@ def observed_order(dx, values) -> float:
     err = np.abs(np.delete(values, finest) - values[finest])
     coarse = np.delete(dx, finest)
     if np.any(err == 0):
+        return math.nan
+    by_dx = np.argsort(coarse)[::-1]  # coarsest first
+    if np.any(np.diff(err[by_dx]) >= 0):
         return math.nan
     p = float(np.polyfit(np.log(coarse), np.log(err), 1)[0])
     return p if p > 0 else math.nan
