@@ -6,7 +6,7 @@
 # with its own directory keeps a second study beside the first); the default study (rule
 # all) does not depend on them.
 CONV = config["convergence"]
-CONV_DIR = CONV.get("directory", "results/convergence").rstrip("/")
+CONV_DIR = CONV["directory"].rstrip("/")  # the schema's default: results/convergence
 CONV_TAG = os.path.basename(CONV_DIR)  # logs and benchmarks: results/logs/{CONV_TAG}/...
 #: the analysis settings of these runs: the study's, with the convergence window if given
 CONV_ANALYSIS = dict(config["analysis"], **({"window": CONV["window"]} if "window" in CONV
@@ -60,11 +60,7 @@ use rule analyse as convergence_analyse with:
         per_wave=f"{CONV_DIR}/{{case}}/dx{{dx_mm}}mm/per_wave.csv",
         summary=f"{CONV_DIR}/{{case}}/dx{{dx_mm}}mm/summary.json",
         summary_csv=f"{CONV_DIR}/{{case}}/dx{{dx_mm}}mm/summary.csv",
-    params:
-        case=case_params,
-        series=lambda wildcards: list(CASES[wildcards.case].series),
-        geometry=stable(config["geometry"]),
-        period=config["waves"]["period"],
+    params:  # merged with analyse's: only the analysis settings differ
         analysis=stable(CONV_ANALYSIS),
     log:
         f"results/logs/{CONV_TAG}/analyse/{{case}}_dx{{dx_mm}}mm.log",

@@ -74,21 +74,11 @@ def add_arrays(n, a, b, out):
         out[i] = a[i] + b[i]
 
 
-@njit(cache=True)
-def first_nonfinite(n, x, z, u, w, rho):
-    """Index of the first particle (< n) with a non-finite state or a density <= 0, or -1."""
-    for i in range(n):
-        if not (math.isfinite(x[i]) and math.isfinite(z[i]) and math.isfinite(u[i])
-                and math.isfinite(w[i]) and math.isfinite(rho[i]) and rho[i] > 0.0):
-            return i
-    return -1
-
-
 @njit(cache=True, parallel=True)
 def state_flags(n, x, z, u, w, rho, lo, hi):
     """(how many densities lie outside [lo, hi], how many particles have a non-finite state or
     a density <= 0) over the first n particles: the guard's fast path, one parallel pass
-    (the solver looks for which, serially, only when either count is not 0)."""
+    (the solver looks for which only when either count is not 0)."""
     outside = 0
     bad = 0
     for i in prange(n):

@@ -536,12 +536,14 @@ class Solver:
                 f"t = {self.time:.6g} s, step {self.step_count}: fluid mass drift: "
                 f"{total_mass:.12g} kg/m now, {self._initial_mass:.12g} kg/m at the start",
                 {"time": self.time, "step": self.step_count})
-        # (the density escape above zeroes the velocities it takes out: look again)
-        if bad and integrator.first_nonfinite(n, self.x, self.z, self.u, self.w, self.rho) >= 0:
-            finite = np.isfinite(self.x[:n]) & np.isfinite(self.z[:n]) & np.isfinite(
-                self.u[:n]) & np.isfinite(self.w[:n]) & np.isfinite(self.rho[:n]) & (
-                self.rho[:n] > 0)
-            idx = np.flatnonzero(~finite)
+        if not bad:
+            return
+        # looked at again: the density escape above zeroes the velocities it takes out
+        finite = np.isfinite(self.x[:n]) & np.isfinite(self.z[:n]) & np.isfinite(
+            self.u[:n]) & np.isfinite(self.w[:n]) & np.isfinite(self.rho[:n]) & (
+            self.rho[:n] > 0)
+        idx = np.flatnonzero(~finite)
+        if idx.size:
             pts = ", ".join(f"#{int(self.particle_id[i])} from ({self._y0['x'][i]:.4g}, "
                             f"{self._y0['z'][i]:.4g})" for i in idx[:5])
             raise SimulationError(
