@@ -1,0 +1,72 @@
+"""The water level a flume keeps under waves, and what the particles' packing says of it
+(``validation/level_drift.py``; docs/scene.md, ``physics.density_diffusion``).
+
+The run records the fluid volume Σ m/ρ (``fluid_volume``), which the density diffusion keeps
+constant. It does not see the particles pack closer than their volumes say: that shows as a
+falling water level and as a summation density Σ_b m_b W_ab above the particle's own
+(continuity) density. Two measures from particle snapshots:
+
+- :func:`flume_mean_level`: the mean over the flume of the highest particle in each column
+  (``bin_width`` wide), in m. Waves move water along the flume but carry no net area, so its
+  change from t = 0 is a change of the fluid's area (per metre of flume: the paddle's
+  displacement adds S d / L, a few mm for the paper's strokes).
+- :func:`summation_density`: Σ_b m_b W_ab (self included; quadratic kernel, Johnson et al.
+  1996), kg/m^3. Where the kernel support is full its time derivative is exactly the
+  continuity rate Σ_b m_b v_ab · ∇_a W_ab (paper eq. 10): what changes ρ − Σ m W is only what
+  the continuity equation does not contain (density diffusion, the Shepard filter, walls).
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from sphflume.sph.kernel import SUPPORT, kernel_values
+
+__all__ = ["flume_mean_level", "summation_density", "interior"]
+
+
+def flume_mean_level(x, z, x_lo: float, x_hi: float, bin_width: float) -> float:
+    """Mean over [x_lo, x_hi) of the highest particle z in each column of ``bin_width`` (m).
+
+    Columns without a particle are left out of the mean (NaN when all are empty). Inactive
+    particles (NaN positions) are ignored.
+    """
+    x = np.asarray(x, dtype=float)
+    z = np.asarray(z, dtype=float)
+    if not bin_width > 0.0 or not x_hi > x_lo:
+        raise ValueError(f"need bin_width > 0 and x_hi > x_lo, got bin_width={bin_width!r}, "
+                         f"x_lo={x_lo!r}, x_hi={x_hi!r}")
+    n_bins = int(np.floor((x_hi - x_lo) / bin_width + 1e-9))
+    ok = np.isfinite(x) & np.isfinite(z) & (x >= x_lo) & (x < x_lo + n_bins * bin_width)
+    column = np.floor((x[ok] - x_lo) / bin_width).astype(np.int64)
+    top = np.full(n_bins, -np.inf)
+    np.maximum.at(top, column, z[ok])
+    top = top[np.isfinite(top)]
+    return float(top.mean()) if top.size else float("nan")
+
+
+def summation_density(x, z, mass, smoothing_length: float, which=None) -> np.ndarray:
+    """Σ_b m_b W(|x_a − x_b|, h) over every particle b, self included, for the particles a in
+    ``which`` (indices; default all), kg/m^3. NaN positions are ignored as neighbours."""
+    x = np.asarray(x, dtype=float)
+    z = np.asarray(z, dtype=float)
+    mass = np.broadcast_to(np.asarray(mass, dtype=float), x.shape)
+    ok = np.isfinite(x) & np.isfinite(z)
+    points = np.c_[x[ok], z[ok]]
+    m_ok = mass[ok]
+    which = np.flatnonzero(ok) if which is None else np.asarray(which, dtype=np.int64)
+    tree = cKDTree(points)
+    out = np.empty(which.size)
+    for k, a in enumerate(which):
+        near = tree.query_ball_point((x[a], z[a]), SUPPORT * smoothing_length)
+        r = np.hypot(points[near, 0] - x[a], points[near, 1] - z[a])
+        out[k] = float(np.sum(m_ok[near] * kernel_values(r, smoothing_length)))
+    return out
+
+
+def interior(x, z, x_lo: float, x_hi: float, z_lo: float, z_hi: float) -> np.ndarray:
+    """Indices of the particles inside the box (finite positions only)."""
+    x = np.asarray(x, dtype=float)
+    z = np.asarray(z, dtype=float)
+    return np.flatnonzero(np.isfinite(x) & np.isfinite(z) & (x > x_lo) & (x < x_hi)
+                          & (z > z_lo) & (z < z_hi))

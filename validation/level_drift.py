@@ -1,0 +1,194 @@
+"""Does the flume keep its water level under waves? The level drift and the density diffusion.
+
+The paper's breakwater at d = 0.326 m, H = 0.08 m, T = 1.3 s (quasi-standing waves, no
+overtopping: the crest is 0.24 m above the still water), run once per density-diffusion
+coefficient δ (``physics.density_diffusion``; default 0.1, 0.02, 0) with snapshots every
+second. From each snapshot (``sphflume.validation.level``):
+
+- the flume-mean level: the mean over 0.3-4.3 m of the highest particle in each column of
+  2 dx, as its change from t = 0 (mm). Waves carry no net area along the flume, so a steady
+  fall is the fluid's area shrinking; the fluid volume Σ m/ρ is printed beside it;
+- in the interior (0.5 < x < 3.4 m; z more than 2h above the bed and 2h below the wave
+  troughs, so that no wall or free surface is within the kernel's reach) the mean continuity
+  density ρ and summation density Σ m W, both / ρ0: their difference changes only through
+  what the continuity equation does not contain, here the density diffusion.
+
+Reported per δ: the level change at the end, its rate fitted over [--fit-from, end] (mm/s),
+the interior Σ m W − ρ change, wall seconds, escaped particles. No pass/fail criterion: the
+measurement behind docs/scene.md (``density_diffusion``).
+
+Usage: python validation/level_drift.py [--dx 0.04] [--end-time 20] [--delta 0.1 0.02 0]
+                                        [--numerics KEY=VALUE ...] [--threads 1] [--jobs 2]
+                                        [--out validation/out/level_drift] [--replot]
+Numerics default to config/fast.yaml's (Verlet, CFL 0.3, float32 pairs). Writes scene_*.yaml,
+forces_*.nc, snapshots, level.csv, summary.json and level_drift.png/pdf into --out.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+import yaml
+
+from sphflume.plots import style
+from sphflume.scene import write_scene
+from sphflume.scene.breakwater import composite_breakwater
+from sphflume.sph.kernel import SUPPORT
+from sphflume.validation.level import flume_mean_level, interior, summation_density
+from sphflume.validation.waves import run_flume
+
+DEPTH, HEIGHT, PERIOD = 0.326, 0.08, 1.3
+LEVEL_X = (0.3, 4.3)          # columns for the flume-mean level (paddle face to the berm's end)
+INTERIOR_X = (0.5, 3.4)       # before the mound's toe (3.62 m)
+FAST_NUMERICS = {"integrator": "verlet", "cfl": 0.3, "pair_precision": "float32"}
+RHO0 = 1000.0
+
+
+def scene_for(dx: float, delta: float, end_time: float, numerics: dict):
+    snapshots = [float(t) for t in np.arange(0.0, end_time + 1e-9, 1.0)]
+    return composite_breakwater(DEPTH, HEIGHT, PERIOD, dx, end_time=end_time,
+                                name=f"level_drift_delta{delta:g}",
+                                physics={"density_diffusion": delta}, numerics=numerics,
+                                run={"snapshot_times": snapshots, "snapshot_windows": []},
+                                warn=False)
+
+
+def _run(args):
+    path, out, threads = args
+    job, result, wall = run_flume(path, out, threads, label=f"{Path(path).stem}: ")
+    return str(result.forces_path), wall, int(job.solver.escaped_total)
+
+
+def measure(snapshots: xr.Dataset, dx: float, h: float) -> pd.DataFrame:
+    """Per snapshot: t, level (m), interior continuity and summation densities / rho0."""
+    z_lo = SUPPORT * h + 0.25 * dx
+    z_hi = DEPTH - 0.5 * HEIGHT - SUPPORT * h
+    mass = RHO0 * dx * dx
+    rows = []
+    for i in range(snapshots.sizes["snapshot"]):
+        x = snapshots.x[i].values
+        z = snapshots.z[i].values
+        rho = snapshots.rho[i].values
+        inner = interior(x, z, *INTERIOR_X, z_lo, z_hi)
+        sums = summation_density(x, z, mass, h, inner)
+        rows.append({"time_s": float(snapshots.time[i]),
+                     "level_m": flume_mean_level(x, z, *LEVEL_X, 2.0 * dx),
+                     "fluid_volume_m2": float(np.nansum(mass / rho)),
+                     "interior_particles": int(inner.size),
+                     "interior_density": float(np.mean(rho[inner]) / RHO0),
+                     "interior_summation_density": float(np.mean(sums) / RHO0)})
+    frame = pd.DataFrame(rows)
+    frame["level_change_mm"] = 1000.0 * (frame.level_m - frame.level_m.iloc[0])
+    gap = frame.interior_summation_density - frame.interior_density
+    frame["packing_excess"] = gap - gap.iloc[0]
+    return frame
+
+
+def summarise(frame: pd.DataFrame, fit_from: float) -> dict:
+    late = frame[frame.time_s >= fit_from - 1e-9]
+    rate = float(np.polyfit(late.time_s, late.level_change_mm, 1)[0]) if len(late) > 1 \
+        else float("nan")
+    return {"level_change_end_mm": float(frame.level_change_mm.iloc[-1]),
+            "level_rate_mm_per_s": rate,
+            "packing_excess_end": float(frame.packing_excess.iloc[-1]),
+            "fluid_volume_change_rel": float(frame.fluid_volume_m2.iloc[-1]
+                                             / frame.fluid_volume_m2.iloc[0] - 1.0)}
+
+
+def plot(frames: dict, dx: float, numerics: dict, out: Path) -> None:
+    fig, (ax1, ax2) = style.figure(1, 2, height=3.6)
+    for delta, frame in frames.items():
+        ax1.plot(frame.time_s, frame.level_change_mm, marker="o", ms=3, label=f"δ = {delta:g}")
+        ax2.plot(frame.time_s, 100.0 * frame.packing_excess, marker="o", ms=3,
+                 label=f"δ = {delta:g}")
+    ax1.axhline(0.0, color=style.COLORS["grey"], lw=0.8)
+    ax1.set(xlabel="t (s)", ylabel="flume-mean level change (mm)",
+            title="water level (highest particle per 2 dx column)")
+    ax2.axhline(0.0, color=style.COLORS["grey"], lw=0.8)
+    ax2.set(xlabel="t (s)", ylabel="change of (Σ m W − ρ) / ρ0 (%)",
+            title="interior: packing the density does not see")
+    ax1.legend()
+    style.note(fig, f"Breakwater d = {DEPTH} m, H = {HEIGHT} m, T = {PERIOD} s, dx = {dx} m; "
+                    f"numerics {numerics}; validation/level_drift.py")
+    style.save(fig, out / "level_drift")
+
+
+def _key_values(ap, items):
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            ap.error(f"--numerics: expected KEY=VALUE, got {item!r}")
+        out[key] = yaml.safe_load(value)
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dx", type=float, default=0.04)
+    ap.add_argument("--end-time", type=float, default=20.0)
+    ap.add_argument("--delta", type=float, nargs="+", default=[0.1, 0.02, 0.0])
+    ap.add_argument("--numerics", action="append", default=[], metavar="KEY=VALUE",
+                    help="a numerics field of the scene (replaces the fast defaults)")
+    ap.add_argument("--fit-from", type=float, default=5.0,
+                    help="start of the level-rate fit, s (after the lattice's first relaxation)")
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--jobs", type=int, default=2, help="runs at once")
+    ap.add_argument("--out", default="validation/out/level_drift")
+    ap.add_argument("--replot", action="store_true", help="measure and plot existing runs")
+    args = ap.parse_args(argv)
+    if not args.dx > 0 or not args.end_time > args.fit_from:
+        ap.error(f"need --dx > 0 and --end-time > --fit-from ({args.fit_from}), got "
+                 f"--dx {args.dx}, --end-time {args.end_time}")
+    if any(d < 0 for d in args.delta):
+        ap.error(f"--delta values must be >= 0, got {args.delta}")
+    numerics = _key_values(ap, args.numerics) or dict(FAST_NUMERICS)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    tasks, walls, escaped = [], {}, {}
+    for delta in args.delta:
+        scene = scene_for(args.dx, delta, args.end_time, numerics)
+        path = out / f"scene_delta{delta:g}.yaml"
+        write_scene(scene, path)
+        tasks.append((str(path), str(out / f"forces_delta{delta:g}.nc"), args.threads))
+    if not args.replot:
+        with multiprocessing.get_context("spawn").Pool(min(args.jobs, len(tasks))) as pool:
+            for delta, (_, wall, lost) in zip(args.delta, pool.map(_run, tasks)):
+                walls[delta], escaped[delta] = wall, lost
+    h = scene_for(args.dx, args.delta[0], args.end_time, numerics).numerics.h_factor * args.dx
+    frames, summary = {}, {"dx_m": args.dx, "end_time_s": args.end_time, "numerics": numerics,
+                           "fit_from_s": args.fit_from, "runs": {}}
+    rows = []
+    for delta in args.delta:
+        snaps = xr.open_dataset(out / f"forces_delta{delta:g}_snapshots.nc")
+        frame = measure(snaps, args.dx, h)
+        snaps.close()
+        frames[delta] = frame
+        run = summarise(frame, args.fit_from)
+        forces = xr.open_dataset(out / f"forces_delta{delta:g}.nc")
+        run.update(wall_seconds=float(forces.attrs.get("wall_seconds", np.nan)),
+                   escaped=int(forces.attrs.get("escaped_total", -1)),
+                   particles=int(forces.attrs.get("n_fluid", 0)))
+        forces.close()
+        summary["runs"][f"{delta:g}"] = run
+        rows.append(frame.assign(density_diffusion=delta))
+        print(f"delta {delta:g}: level {run['level_change_end_mm']:+.1f} mm at "
+              f"{args.end_time:g} s ({run['level_rate_mm_per_s']:+.3f} mm/s from "
+              f"{args.fit_from:g} s), interior packing excess "
+              f"{100 * run['packing_excess_end']:+.2f} %, fluid volume "
+              f"{100 * run['fluid_volume_change_rel']:+.3f} %, {run['particles']} particles, "
+              f"{run['escaped']} escaped, {run['wall_seconds']:.0f} s", flush=True)
+    pd.concat(rows).to_csv(out / "level.csv", index=False, float_format="%.6g")
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    plot(frames, args.dx, numerics, out)
+    print(f"wrote {out}/level.csv, summary.json, level_drift.png/pdf")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
