@@ -2,8 +2,8 @@
 
 The paper's breakwater at d = 0.326 m, H = 0.08 m, T = 1.3 s (quasi-standing waves, no
 overtopping: the crest is 0.24 m above the still water), run once per density-diffusion
-coefficient δ (``physics.density_diffusion``; default 0.1, 0.02, 0) with snapshots every
-second. From each snapshot (``sphflume.validation.level``):
+coefficient δ (``physics.density_diffusion``; default 0.1, 0.02, 0) with a snapshot every
+wave period. From each snapshot (``sphflume.validation.level``):
 
 - the flume-mean level: the mean over 0.3-4.3 m of the highest particle in each column of
   2 dx, as its change from t = 0 (mm). Waves carry no net area along the flume, so a steady
@@ -14,7 +14,8 @@ second. From each snapshot (``sphflume.validation.level``):
   what the continuity equation does not contain, here the density diffusion.
 
 Reported per δ: the level change at the end, its rate fitted over [--fit-from, end] (mm/s),
-the interior Σ m W − ρ change, wall seconds, escaped particles. No pass/fail criterion: the
+the interior Σ m W − ρ change, the mean wall force over 5 s from --fit-from and over the last
+5 s, wall seconds, escaped particles. No pass/fail criterion: the
 measurement behind docs/scene.md (``density_diffusion``).
 
 Usage: python validation/level_drift.py [--dx 0.04] [--end-time 20] [--delta 0.1 0.02 0]
@@ -50,7 +51,9 @@ RHO0 = 1000.0
 
 
 def scene_for(dx: float, delta: float, end_time: float, numerics: dict):
-    snapshots = [float(t) for t in np.arange(0.0, end_time + 1e-9, 1.0)]
+    # one snapshot per wave period: every one at the same phase of the wave, whose standing
+    # pattern would otherwise alias into the level (sampled every 1 s: a 2.6 s swing of 5 mm)
+    snapshots = [float(t) for t in np.arange(0.0, end_time + 1e-9, PERIOD)]
     return composite_breakwater(DEPTH, HEIGHT, PERIOD, dx, end_time=end_time,
                                 name=f"level_drift_delta{delta:g}",
                                 physics={"density_diffusion": delta}, numerics=numerics,
@@ -171,17 +174,25 @@ def main(argv=None) -> int:
         frames[delta] = frame
         run = summarise(frame, args.fit_from)
         forces = xr.open_dataset(out / f"forces_delta{delta:g}.nc")
-        run.update(wall_seconds=float(forces.attrs.get("wall_seconds", np.nan)),
+        force = forces.wall_force.sel(panel="wall")
+        early = force.sel(time=slice(args.fit_from, args.fit_from + 5.0)).mean().item()
+        late = force.sel(time=slice(args.end_time - 5.0, args.end_time)).mean().item()
+        run.update(mean_wall_force_early_N_per_m=float(early),
+                   mean_wall_force_late_N_per_m=float(late),
+                   wall_seconds=float(forces.attrs.get("wall_seconds", np.nan)),
                    escaped=int(forces.attrs.get("escaped_total", -1)),
                    particles=int(forces.attrs.get("n_fluid", 0)))
         forces.close()
         summary["runs"][f"{delta:g}"] = run
         rows.append(frame.assign(density_diffusion=delta))
         print(f"delta {delta:g}: level {run['level_change_end_mm']:+.1f} mm at "
-              f"{args.end_time:g} s ({run['level_rate_mm_per_s']:+.3f} mm/s from "
+              f"{frame.time_s.iloc[-1]:.1f} s ({run['level_rate_mm_per_s']:+.3f} mm/s from "
               f"{args.fit_from:g} s), interior packing excess "
               f"{100 * run['packing_excess_end']:+.2f} %, fluid volume "
-              f"{100 * run['fluid_volume_change_rel']:+.3f} %, {run['particles']} particles, "
+              f"{100 * run['fluid_volume_change_rel']:+.3f} %, mean wall force "
+              f"{run['mean_wall_force_early_N_per_m']:.1f} N/m over {args.fit_from:g}-"
+              f"{args.fit_from + 5:g} s, {run['mean_wall_force_late_N_per_m']:.1f} N/m over the "
+              f"last 5 s, {run['particles']} particles, "
               f"{run['escaped']} escaped, {run['wall_seconds']:.0f} s", flush=True)
     pd.concat(rows).to_csv(out / "level.csv", index=False, float_format="%.6g")
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
