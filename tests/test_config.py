@@ -128,3 +128,24 @@ def test_readme_error_example_is_what_the_check_prints(root):
     with pytest.raises(ConfigError) as info:
         validate_config(config)
     assert str(info.value) == example
+
+
+def test_physics_overrides_reach_every_scene_and_bad_ones_are_named():
+    from sphflume.scene.breakwater import breakwater_from_config
+    from sphflume.study import ConfigError, validate_config
+
+    case = [{"id": "d0.326_H0.08", "d": 0.326, "H": 0.08}]
+    config = validate_config({"cases": case,
+                              "physics": {"density_diffusion": 0.02, "sps": False}})
+    scene = breakwater_from_config(config, 0.326, 0.08, dx=0.04, warn=False)
+    assert scene.physics.density_diffusion == 0.02 and scene.physics.sps is False
+    assert scene.physics.artificial_alpha == 0.02          # not given: the scene's default
+    plain = breakwater_from_config(validate_config({"cases": case}), 0.326, 0.08, dx=0.04,
+                                   warn=False)
+    assert plain.physics.density_diffusion == 0.1
+    with pytest.raises(ConfigError) as err:
+        validate_config({"cases": case,
+                         "physics": {"density_difusion": 0.02, "artificial_alpha": 2}})
+    text = str(err.value)
+    assert "physics: unknown field 'density_difusion'" in text
+    assert "physics.artificial_alpha: 2 is out of range" in text

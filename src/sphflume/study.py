@@ -98,6 +98,15 @@ def cases_from_config(config: dict) -> list[Case]:
     return cases
 
 
+def _physics_errors(physics: dict) -> list[str]:
+    """The scene schema's problems with the config's ``physics`` overrides, keys named
+    ``physics.<field>`` (the scene's defaults are not filled in: unset fields keep them)."""
+    from sphflume.scene.loader import scene_schema
+
+    wrapper = {"type": "object", "properties": {"physics": scene_schema()["properties"]["physics"]}}
+    return schema_errors({"physics": physics}, wrapper)
+
+
 def _cross_checks(config: dict, errors: list[str]) -> None:
     """Checks across keys of a schema-valid config with its defaults filled."""
     end_time = config["resolution"]["end_time"]
@@ -124,6 +133,7 @@ def _cross_checks(config: dict, errors: list[str]) -> None:
                           f"geometry.mound_height = {low:g} < d < geometry.wall_crest = "
                           f"{high:g} m; at or below the mound height the wall toe is dry)")
     _resolve_cases(config, errors)
+    errors.extend(_physics_errors(config["physics"]))
     conv = config["convergence"]
     if conv["cases"] and not errors:
         known = {case.id for case in cases_from_config(config)}

@@ -78,6 +78,14 @@ properties:
         enum: [float64, float32]
         default: float64
         description: "arithmetic of the fluid-fluid pair terms of every case (the scene's numerics.pair_precision): float32 is about 1.1x faster per step (README, Time step and integrator)"
+  physics:
+    type: object
+    default: {}
+    description: "physics fields of every case's scene (docs/scene.md, physics; e.g. density_diffusion: 0.02), checked against the scene schema; fields not given keep the scene's defaults"
+  physics:
+    type: object
+    default: {}
+    description: "physics fields of every case's scene (docs/scene.md, physics; e.g. density_diffusion: 0.02), checked against the scene schema; fields not given keep the scene's defaults"
   analysis:
     type: object
     additionalProperties: false

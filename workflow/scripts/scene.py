@@ -13,7 +13,7 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake object)
     sys.stderr = sys.stdout = log
     p = snakemake.params  # noqa: F821
     config = {"geometry": p.geometry, "waves": {"period": p.period},
-              "resolution": p.resolution}
+              "resolution": p.resolution, "physics": p.physics}
     end = float(p.resolution["end_time"])
     start = max(0.0, end - float(p.snapshots["periods"]) * float(p.period))
     run = {"snapshot_windows": [{"start": start, "end": end,

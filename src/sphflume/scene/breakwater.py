@@ -240,8 +240,9 @@ def armour_blocks(*, toe_x: float = 3.62, mound_height: float = 0.181, slope: fl
 
 def breakwater_from_config(config: dict, d: float, H: float, **overrides) -> Scene:
     """:func:`composite_breakwater` from a study config (keys ``geometry``, ``waves.period``,
-    ``resolution.dx``, ``resolution.end_time`` and the numerics ``resolution.integrator``,
-    ``resolution.cfl``, ``resolution.pair_precision``; missing keys take the paper's values)."""
+    ``resolution.dx``, ``resolution.end_time``, the numerics ``resolution.integrator``,
+    ``resolution.cfl``, ``resolution.pair_precision`` and the scene ``physics`` fields of
+    ``physics``; missing keys take the paper's values, or the scene's defaults)."""
     geometry = _merge(PAPER_GEOMETRY, config.get("geometry"))
     period = config.get("waves", {}).get("period", 1.3)
     resolution = config.get("resolution", {})
@@ -251,6 +252,8 @@ def breakwater_from_config(config: dict, d: float, H: float, **overrides) -> Sce
                 if k in resolution}
     if numerics:
         kwargs["numerics"] = numerics
+    if config.get("physics"):
+        kwargs["physics"] = dict(config["physics"])
     kwargs.update(overrides)
     dx = kwargs.pop("dx", resolution.get("dx", 3.97e-3))
     return composite_breakwater(d, H, period, dx, **kwargs)
