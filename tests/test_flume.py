@@ -72,6 +72,16 @@ def test_still_water_volume_gives_the_mean_level(still_run):
     assert np.all(np.abs(volume - volume[0]) / length < 1e-3)
 
 
+def test_still_water_flume_level_reads_still_water_and_stays(still_run):
+    # the highest particle per 2 dx column plus dx/2: the still water's level within a
+    # fraction of dx, and no drift at rest (under waves it falls: validation/level_drift.py)
+    ds = still_run
+    level = ds.flume_level.values
+    assert ds.flume_level.attrs["units"] == "m" and np.all(np.isfinite(level))
+    assert abs(level[0]) < 0.25 * 0.02
+    assert np.all(np.abs(level - level[0]) < 1e-3)
+
+
 def test_still_water_paddle_gauge_reads_zero(still_run):
     # the absorption gauge 2 dx in front of the paddle, less its reading after the settle:
     # still water reads 0 there (the datum is subtracted) and its reference is 0 (H = 1e-6 m)

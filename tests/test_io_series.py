@@ -24,7 +24,8 @@ def sample(rng, t):
             "gauge_elevation": rng.normal(0, 0.05, 2),
             "paddle_position": 0.01 * np.sin(t), "paddle_velocity": 0.01 * np.cos(t),
             "paddle_gauge_elevation": 0.02 * np.cos(t), "paddle_gauge_target": 0.021 * np.cos(t),
-            "escaped_particles": int(t * 10), "fluid_volume": 1.3 + 1e-4 * np.sin(t)}
+            "escaped_particles": int(t * 10), "fluid_volume": 1.3 + 1e-4 * np.sin(t),
+            "flume_level": 1e-3 * np.sin(t)}
 
 
 def full_metadata(complete=True):
@@ -229,9 +230,9 @@ def test_append_speed_1e5_samples_of_100_probes():
                               "gauge_elevation": eta, "paddle_position": 0.0,
                               "paddle_velocity": 0.0, "paddle_gauge_elevation": 0.0,
                               "paddle_gauge_target": 0.0, "escaped_particles": 0,
-                              "fluid_volume": 1.3})
+                              "fluid_volume": 1.3, "flume_level": 0.0})
     elapsed = time.perf_counter() - start
-    print(f"\nSeriesRecorder: {n} appends of 9 series ({n_probe} probes) in {elapsed:.2f} s "
+    print(f"\nSeriesRecorder: {n} appends of 10 series ({n_probe} probes) in {elapsed:.2f} s "
           f"= {elapsed / n * 1e6:.1f} us per sample")
     assert rec.n_samples == n
     assert rec.series("probe_pressure").shape == (n, n_probe)

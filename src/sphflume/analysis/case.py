@@ -25,8 +25,9 @@ What :func:`analyse_case` computes (DESIGN section 5):
   ``reflection_prefix`` (default ``"ref"``, which the breakwater builder's ``ref_1..3`` gauges
   match), :func:`sphflume.waves.reflection.separate` over the whole periods of the analysis
   window, at the still-water depth d (the gauges stand on the flat bed before the mound).
-* **Mean water level** (``mean_level``): the flume-wide change from the fluid volume, and per
-  gauge the mean elevation over the window's whole periods minus its first reading.
+* **Mean water level** (``mean_level``): the flume-wide change from the fluid volume and from
+  the flume-mean surface (``flume_level``), and per gauge the mean elevation over the window's
+  whole periods minus its first reading.
 * **Run cost** from the file's attributes: dx, particle counts, steps, threads, wall time,
   ns per interaction, code version, physics hash.
 
@@ -246,12 +247,17 @@ def _mean_levels(ds, window, period: float, toe_x: float | None) -> dict:
       from t = 0, spread over the still-water surface (``still_water_surface_length_m``):
       the flume-wide mean level change, which no wave motion changes (water gained or lost by
       compression, escapes or the paddle's mean position);
+    - ``flume_level_change_m``: the change of the flume-mean surface (``flume_level``: the
+      highest particle per column) from t = 0: the fluid's area, which also falls where the
+      particles pack closer than their volumes m/rho say (the density diffusion under waves,
+      docs/scene.md), while ``volume_change_m`` stays near 0;
     - per gauge, ``change_m``: the mean elevation minus the gauge's first reading (its bias
       cancels), and the largest |change| offshore of the toe (x < toe_x). In front of a
       reflecting wall the local mean level has a second-order pattern of half a wavelength
       (partly standing waves), so a gauge's change is not a conservation check.
     """
-    out = {"volume_change_m": None, "gauges": [], "change_m": [], "max_abs_offshore_m": None}
+    out = {"volume_change_m": None, "flume_level_change_m": None, "gauges": [], "change_m": [],
+           "max_abs_offshore_m": None}
     t = np.asarray(ds["time"].values, dtype=float)
     start = max(window[0], t[0])
     n_periods = int(math.floor((min(window[1], t[-1]) - start) / period + 1e-9))
@@ -262,6 +268,10 @@ def _mean_levels(ds, window, period: float, toe_x: float | None) -> dict:
     if "fluid_volume" in ds and isinstance(length, (int, float, np.floating)) and length > 0:
         volume = np.asarray(ds["fluid_volume"].values, dtype=float)
         out["volume_change_m"] = float((volume[sel].mean() - volume[0]) / float(length))
+    if "flume_level" in ds:
+        level = np.asarray(ds["flume_level"].values, dtype=float)
+        if np.isfinite(level[0]) and np.isfinite(level[sel]).any():
+            out["flume_level_change_m"] = float(np.nanmean(level[sel]) - level[0])
     if "gauge_elevation" not in ds or "gauge" not in ds.dims:
         return out
     names = [str(g) for g in np.atleast_1d(ds["gauge"].values)]

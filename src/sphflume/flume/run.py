@@ -23,6 +23,7 @@ from sphflume.flume.build import PADDLE_GROUP, build_solver
 from sphflume.io import (SeriesRecorder, SnapshotRecorder, load_latest_checkpoint,
                          remove_stale_temporaries, save_checkpoint, write_series)
 from sphflume.probes import Probes
+from sphflume.probes.measure import flume_level
 from sphflume.provenance import git_revision, physics_hash
 from sphflume.scene import load_scene
 from sphflume.scene.loader import dump_scene
@@ -131,6 +132,11 @@ class FlumeRun:
         dx = self.scene.numerics.dx
         top_row = self.solver.z[: self.solver.n] > self.scene.water_level - dx
         self.surface_length = float(np.count_nonzero(top_row) * dx)
+        # columns of the flume-mean level (probes.measure.flume_level): the initial fluid's
+        # extent, less the paddle's forward half stroke and 2 dx in front of it
+        fluid_x = self.solver.x[: self.solver.n]
+        reach = 0.5 * self.paddle.stroke + 2.0 * dx if self.paddle is not None else 0.0
+        self.level_x = (float(fluid_x.min()) - 0.5 * dx + reach, float(fluid_x.max()) + 0.5 * dx)
         self.pair_samples = []
         self.wall_seconds_before = 0.0
         self.progress = Progress(run.end_time) if progress else None
@@ -142,7 +148,7 @@ class FlumeRun:
         return self.output.with_name(self.output.stem + "_vtk")
 
     def _series_names(self):
-        names = ["escaped_particles", "fluid_volume"]
+        names = ["escaped_particles", "fluid_volume", "flume_level"]
         if self.probes.panel_names:
             names.append("wall_force")
         if self.probes.probe_x.size:
@@ -193,7 +199,8 @@ class FlumeRun:
         s = self.solver
         n = s.n_active
         values = {"escaped_particles": s.escaped_total + self.refine_info.get("dropped", 0),
-                  "fluid_volume": float(np.sum(s.mass[:n] / s.rho[:n]))}
+                  "fluid_volume": float(np.sum(s.mass[:n] / s.rho[:n])),
+                  "flume_level": flume_level(s, *self.level_x)}
         if self.probes.probe_x.size:
             p, dry = self.probes.pressures(s)
             values["probe_pressure"] = p

@@ -109,6 +109,12 @@ CONTRACT_SERIES: dict[str, SeriesSpec] = {s.name: s for s in (
     SeriesSpec("fluid_volume", None, "m2",
                "volume of the fluid per metre of width: sum of mass / density over the fluid "
                "particles in the interactions (escaped ones excluded)"),
+    SeriesSpec("flume_level", None, "m",
+               "flume-mean free-surface elevation above still water: the highest fluid "
+               "particle of each column 2 dx wide over the initial fluid (less the paddle's "
+               "half stroke), plus dx/2, averaged over the columns; its change from t = 0 is "
+               "a change of the fluid's area, which fluid_volume misses where the particles "
+               "pack closer than their volumes say"),
     SeriesSpec("escaped_particles", None, "1",
                "number of fluid particles removed so far (left the domain or non-finite), "
                "cumulative", dtype="int64", store_dtype="int64"),

@@ -31,6 +31,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from sphflume.sph import eos
 from sphflume.sph.interpolation import shepard_interpolate
@@ -199,3 +200,36 @@ def surface_from_fraction(fraction: np.ndarray, z: np.ndarray) -> np.ndarray:
         s = (f0 - FREE_SURFACE_FRACTION) / (f0 - f1) if f0 != f1 else 0.0
         out[g] = z[k] + s * (z[k + 1] - z[k])
     return out
+
+
+@njit(cache=True)
+def column_tops(n, x, z, x_lo, width, n_columns, top):
+    """Highest z of the first n particles in each of ``n_columns`` columns of ``width`` from
+    ``x_lo`` (m), into ``top`` (-inf where a column holds none)."""
+    for k in range(n_columns):
+        top[k] = -np.inf
+    inv = 1.0 / width
+    for i in range(n):
+        k = int(np.floor((x[i] - x_lo) * inv))
+        if 0 <= k < n_columns and z[i] > top[k]:
+            top[k] = z[i]
+
+
+def flume_level(solver: Solver, x_lo: float, x_hi: float) -> float:
+    """Flume-mean free-surface elevation above still water (m): the highest active fluid
+    particle of each column 2 dx wide over [x_lo, x_hi), plus dx/2 (the top row's half
+    spacing), averaged over the columns that hold one. Waves carry no net area along the
+    flume, so its change from t = 0 is a change of the fluid's area, which the fluid volume
+    sum(m/rho) misses where the particles pack closer than their volumes say (docs/output.md;
+    validation/level_drift.py). A splash above a column lifts it while it flies."""
+    dx = solver.params.dx
+    width = 2.0 * dx
+    n_columns = max(int(np.floor((x_hi - x_lo) / width + 1e-9)), 0)
+    if n_columns == 0:
+        return float("nan")
+    top = np.empty(n_columns)
+    column_tops(solver.n_active, solver.x, solver.z, x_lo, width, n_columns, top)
+    top = top[np.isfinite(top)]
+    if top.size == 0:
+        return float("nan")
+    return float(top.mean() + 0.5 * dx - solver.params.still_water_level)

@@ -20,13 +20,16 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
+from sphflume.probes.measure import column_tops
 from sphflume.sph.kernel import SUPPORT, kernel_values
 
 __all__ = ["flume_mean_level", "summation_density", "interior"]
 
 
 def flume_mean_level(x, z, x_lo: float, x_hi: float, bin_width: float) -> float:
-    """Mean over [x_lo, x_hi) of the highest particle z in each column of ``bin_width`` (m).
+    """Mean over [x_lo, x_hi) of the highest particle z in each column of ``bin_width`` (m),
+    from particle arrays such as a snapshot's (the run's ``flume_level`` series does the same
+    on the solver, plus dx/2 and less the still-water level: probes.measure.flume_level).
 
     Columns without a particle are left out of the mean (NaN when all are empty). Inactive
     particles (NaN positions) are ignored.
@@ -36,11 +39,11 @@ def flume_mean_level(x, z, x_lo: float, x_hi: float, bin_width: float) -> float:
     if not bin_width > 0.0 or not x_hi > x_lo:
         raise ValueError(f"need bin_width > 0 and x_hi > x_lo, got bin_width={bin_width!r}, "
                          f"x_lo={x_lo!r}, x_hi={x_hi!r}")
-    n_bins = int(np.floor((x_hi - x_lo) / bin_width + 1e-9))
-    ok = np.isfinite(x) & np.isfinite(z) & (x >= x_lo) & (x < x_lo + n_bins * bin_width)
-    column = np.floor((x[ok] - x_lo) / bin_width).astype(np.int64)
-    top = np.full(n_bins, -np.inf)
-    np.maximum.at(top, column, z[ok])
+    n_columns = int(np.floor((x_hi - x_lo) / bin_width + 1e-9))
+    ok = np.isfinite(x) & np.isfinite(z)
+    top = np.empty(n_columns)
+    column_tops(int(ok.sum()), np.ascontiguousarray(x[ok]), np.ascontiguousarray(z[ok]),
+                float(x_lo), float(bin_width), n_columns, top)
     top = top[np.isfinite(top)]
     return float(top.mean()) if top.size else float("nan")
 
