@@ -109,3 +109,15 @@ def test_a_case_without_waves_keeps_one_empty_row(summaries):
     row = t1.iloc[0]
     assert row.case == "d0.300_H0.12" and row.maximum == "first" and row.n_waves == 0
     assert pd.isna(row.ours_mean_N) and pd.isna(row.paper_mean_N)
+
+
+def test_tables_carry_the_flume_level_change_in_mm(summaries):
+    import copy
+    changed = copy.deepcopy(summaries)
+    changed[0]["mean_level"]["flume_level_change_m"] = -0.0042
+    table = force_maxima_table(changed, "depth")
+    case = changed[0]["case"]["id"]
+    assert np.allclose(table[table.case == case].level_change_mm, -4.2)
+    # synthetic runs record no flume_level: no number, not a zero
+    others = table[table.case != case].level_change_mm
+    assert others.isna().all()

@@ -16,7 +16,9 @@ Which force each table uses (also written in each table's Markdown header):
   columns use the formula the paper applied to the case (Goda 1974 or Goda-Takahashi 1994);
   both of ours are always listed.
 
-Every table carries dx, the particle count and the wall time of the run each row comes from.
+Every table carries dx, the particle count and the wall time of the run each row comes from,
+and level_change_mm: how far the flume-mean water level over the analysis window is from
+t = 0 (the fluid's area lost by packing closer than its volumes; docs/output.md).
 """
 from __future__ import annotations
 
@@ -102,10 +104,14 @@ def relative_difference(ours, paper) -> float:
 
 
 def _run_columns(s: dict) -> dict:
+    """Resolution and cost of the run, and the flume-mean level change over the window (mm;
+    the fluid's area lost or gained, which biases the wall's mean load: docs/output.md)."""
     run = s.get("run", {}) or {}
+    level = summary_value(s, "mean_level", "flume_level_change_m")
     return {"dx_m": run.get("dx_m"), "n_particles": run.get("n_particles"),
             "n_fluid": run.get("n_fluid"), "wall_seconds": run.get("wall_seconds"),
-            "threads": run.get("threads")}
+            "threads": run.get("threads"),
+            "level_change_mm": None if level is None else 1000.0 * float(level)}
 
 
 def _in_series(s: dict, series: str) -> bool:
