@@ -91,6 +91,14 @@ def test_changing_one_case_reruns_only_that_case_and_aggregates(root, workdir):
     # (`--list-changes params` is not used: in Snakemake 9.27 it lists files of unchanged
     # jobs too, even right after a run, while the dry run's job list is exact.)
 
+    # a physics override changes every case's scene, so every simulation reruns
+    data["physics"] = {"density_diffusion": 0.02}
+    config.write_text(yaml.safe_dump(data))
+    jobs = _jobs(_snakemake(root, wd, "-n", "--rerun-triggers", "params", "--configfile",
+                            str(config)))
+    assert {(r, c) for r, c in jobs if r in ("scene", "simulate")} == {
+        (r, c) for r in ("scene", "simulate") for c in ("d0.206_H0.12", "d0.326_H0.12")}
+
 
 def test_a_second_convergence_study_lives_beside_the_first(root, workdir):
     # config/convergence_fine.yaml's keys on the tiny config: its own directory (runs, logs,
