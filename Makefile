@@ -43,7 +43,8 @@ validate: $(STAMP)
 	$(BIN)/python validation/second_order_harmonics.py --dx 0.025; b=$$?; \
 	$(BIN)/python validation/regular_wave.py --dx 0.012 --gauges-to 4.1 --threads 2; c=$$?; \
 	$(BIN)/python validation/absorption.py --dx 0.03; d=$$?; \
-	exit $$((a || b || c || d))
+	$(BIN)/python validation/level_drift.py --dx 0.04; e=$$?; \
+	exit $$((a || b || c || d || e))
 
 clean:
 	rm -rf results/study results/cases results/tables results/figures results/logs .snakemake
