@@ -150,7 +150,9 @@ def test_still_tank_is_at_rest(settled_tank):
     "sit at the edge of the dx/2 barrier, which carries part of their weight) and 0 to +116 "
     "Pa high over the top 3 cm (the gradient there is 34-77 % of rho0 g): the shape, not the "
     "offset, fails now. The column compacts: zero-pressure level 0.392 m for 0.40 m of water; "
-    "with particle shifting (test below) 0.401 m and 2.7 %"))
+    "with particle shifting (test below) 0.401 m and 2.7 %. It depends on the density "
+    "diffusion: 4.2 / 3.9 / 3.8 % with delta = 0.02 / 0.01 / 0 (validation/level_drift.py's "
+    "notes, docs/scene.md), so still above 3 % without it"))
 def test_still_tank_pressure_is_hydrostatic(settled_tank):
     solver, _ = settled_tank
     metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
