@@ -34,14 +34,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import xarray as xr
-import yaml
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.scene.breakwater import composite_breakwater
 from sphflume.sph.kernel import SUPPORT
 from sphflume.validation.level import flume_mean_level, interior, summation_density
-from sphflume.validation.waves import run_flume
+from sphflume.validation.waves import key_values, run_flume
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.08, 1.3
 LEVEL_X = (0.3, 4.3)          # columns for the flume-mean level (paddle face to the berm's end)
@@ -63,8 +62,7 @@ def scene_for(dx: float, delta: float, end_time: float, numerics: dict):
 
 def _run(args):
     path, out, threads = args
-    job, result, wall = run_flume(path, out, threads, label=f"{Path(path).stem}: ")
-    return str(result.forces_path), wall, int(job.solver.escaped_total)
+    run_flume(path, out, threads, label=f"{Path(path).stem}: ")
 
 
 def measure(snapshots: xr.Dataset, dx: float, h: float) -> pd.DataFrame:
@@ -121,16 +119,6 @@ def plot(frames: dict, dx: float, numerics: dict, out: Path) -> None:
     style.save(fig, out / "level_drift")
 
 
-def _key_values(ap, items):
-    out = {}
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or not key:
-            ap.error(f"--numerics: expected KEY=VALUE, got {item!r}")
-        out[key] = yaml.safe_load(value)
-    return out
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dx", type=float, default=0.04)
@@ -150,20 +138,19 @@ def main(argv=None) -> int:
                  f"--dx {args.dx}, --end-time {args.end_time}")
     if any(d < 0 for d in args.delta):
         ap.error(f"--delta values must be >= 0, got {args.delta}")
-    numerics = _key_values(ap, args.numerics) or dict(FAST_NUMERICS)
+    numerics = key_values(ap, "--numerics", args.numerics) or dict(FAST_NUMERICS)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    tasks, walls, escaped = [], {}, {}
+    tasks = []
     for delta in args.delta:
         scene = scene_for(args.dx, delta, args.end_time, numerics)
         path = out / f"scene_delta{delta:g}.yaml"
         write_scene(scene, path)
         tasks.append((str(path), str(out / f"forces_delta{delta:g}.nc"), args.threads))
-    if not args.replot:
+    if not args.replot:  # wall time and escapes are read back from each forces.nc below
         with multiprocessing.get_context("spawn").Pool(min(args.jobs, len(tasks))) as pool:
-            for delta, (_, wall, lost) in zip(args.delta, pool.map(_run, tasks)):
-                walls[delta], escaped[delta] = wall, lost
-    h = scene_for(args.dx, args.delta[0], args.end_time, numerics).numerics.h_factor * args.dx
+            pool.map(_run, tasks)
+    h = scene.numerics.h_factor * args.dx  # the same for every delta
     frames, summary = {}, {"dx_m": args.dx, "end_time_s": args.end_time, "numerics": numerics,
                            "fit_from_s": args.fit_from, "runs": {}}
     rows = []

@@ -33,12 +33,11 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-import yaml
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.validation.waves import (clean_window, harmonic_amplitudes, harmonic_flume,
-                                      run_flume, wavelength_band)
+                                      key_values, run_flume, wavelength_band)
 from sphflume.waves.dispersion import wavenumber
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.06, 1.3
@@ -51,17 +50,6 @@ def fitted_wavenumber(x, z) -> float:
     phase = np.unwrap(np.angle(z))
     slope, _ = np.polyfit(x, phase, 1)
     return float(-slope)
-
-
-def _key_values(ap, option, items) -> dict:
-    """KEY=VALUE strings (values parsed as YAML) as a dict; a parser error names the option."""
-    out = {}
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or not key.strip():
-            ap.error(f"{option} expects KEY=VALUE, got {item!r}")
-        out[key.strip()] = yaml.safe_load(value)
-    return out
 
 
 def main(argv=None) -> int:
@@ -98,8 +86,8 @@ def main(argv=None) -> int:
         physics["density_diffusion"] = args.delta
     if args.surface_correction:
         physics["kernel_correction_at_surface"] = True
-    physics.update(_key_values(ap, "--physics", args.physics))
-    numerics = _key_values(ap, "--numerics", args.numerics)
+    physics.update(key_values(ap, "--physics", args.physics))
+    numerics = key_values(ap, "--numerics", args.numerics)
     # the front of the ramped wave train travels from t = 0, not from half the ramp: the
     # margin keeps the end-wall reflection out of the window (a first try without it had the
     # reflection at the far gauges in the second half of the window: heights modulated +-25 %

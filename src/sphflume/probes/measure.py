@@ -215,6 +215,17 @@ def column_tops(n, x, z, x_lo, width, n_columns, top):
             top[k] = z[i]
 
 
+def mean_column_top(n, x, z, x_lo: float, x_hi: float, width: float) -> float:
+    """Mean over the columns of ``width`` in [x_lo, x_hi) that hold one of the first n
+    particles of the highest particle z in each (m); NaN when none holds one."""
+    n_columns = max(int(np.floor((x_hi - x_lo) / width + 1e-9)), 0)
+    top = np.empty(n_columns)
+    if n_columns:
+        column_tops(n, x, z, x_lo, width, n_columns, top)
+    top = top[np.isfinite(top)]
+    return float(top.mean()) if top.size else float("nan")
+
+
 def flume_level(solver: Solver, x_lo: float, x_hi: float) -> float:
     """Flume-mean free-surface elevation above still water (m): the highest active fluid
     particle of each column 2 dx wide over [x_lo, x_hi), plus dx/2 (the top row's half
@@ -223,13 +234,5 @@ def flume_level(solver: Solver, x_lo: float, x_hi: float) -> float:
     sum(m/rho) misses where the particles pack closer than their volumes say (docs/output.md;
     validation/level_drift.py). A splash above a column lifts it while it flies."""
     dx = solver.params.dx
-    width = 2.0 * dx
-    n_columns = max(int(np.floor((x_hi - x_lo) / width + 1e-9)), 0)
-    if n_columns == 0:
-        return float("nan")
-    top = np.empty(n_columns)
-    column_tops(solver.n_active, solver.x, solver.z, x_lo, width, n_columns, top)
-    top = top[np.isfinite(top)]
-    if top.size == 0:
-        return float("nan")
-    return float(top.mean() + 0.5 * dx - solver.params.still_water_level)
+    top = mean_column_top(solver.n_active, solver.x, solver.z, x_lo, x_hi, 2.0 * dx)
+    return top + 0.5 * dx - solver.params.still_water_level

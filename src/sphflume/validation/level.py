@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-from sphflume.probes.measure import column_tops
+from sphflume.probes.measure import mean_column_top
 from sphflume.sph.kernel import SUPPORT, kernel_values
 
 __all__ = ["flume_mean_level", "summation_density", "interior"]
@@ -39,13 +39,10 @@ def flume_mean_level(x, z, x_lo: float, x_hi: float, bin_width: float) -> float:
     if not bin_width > 0.0 or not x_hi > x_lo:
         raise ValueError(f"need bin_width > 0 and x_hi > x_lo, got bin_width={bin_width!r}, "
                          f"x_lo={x_lo!r}, x_hi={x_hi!r}")
-    n_columns = int(np.floor((x_hi - x_lo) / bin_width + 1e-9))
     ok = np.isfinite(x) & np.isfinite(z)
-    top = np.empty(n_columns)
-    column_tops(int(ok.sum()), np.ascontiguousarray(x[ok]), np.ascontiguousarray(z[ok]),
-                float(x_lo), float(bin_width), n_columns, top)
-    top = top[np.isfinite(top)]
-    return float(top.mean()) if top.size else float("nan")
+    return mean_column_top(int(ok.sum()), np.ascontiguousarray(x[ok]),
+                           np.ascontiguousarray(z[ok]), float(x_lo), float(x_hi),
+                           float(bin_width))
 
 
 def summation_density(x, z, mass, smoothing_length: float, which=None) -> np.ndarray:

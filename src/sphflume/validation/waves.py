@@ -23,6 +23,7 @@ import sys
 import time
 
 import numpy as np
+import yaml
 
 from sphflume.scene.breakwater import flat_flume
 from sphflume.waves.coupling import harmonic_amplitudes
@@ -30,7 +31,7 @@ from sphflume.waves.dispersion import wavenumber
 from sphflume.waves.linear import group_velocity
 from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS
 
-__all__ = ["run_flume", "harmonic_amplitudes", "bound_and_free", "beat_modulation",
+__all__ = ["run_flume", "key_values", "harmonic_amplitudes", "bound_and_free", "beat_modulation",
            "modulation", "clean_window", "wavelength_band", "coupling_flume", "harmonic_flume",
            "second_harmonic_wavenumbers"]
 
@@ -152,3 +153,15 @@ def run_flume(scene_path, forces_path, threads=None, label: str = ""):
     job.settle()
     result = job.run()
     return job, result, time.perf_counter() - start
+
+
+def key_values(parser, option: str, items) -> dict:
+    """KEY=VALUE strings of a command-line option (values parsed as YAML) as a dict; a bad item
+    is a parser error naming the option (the validation scripts' --physics / --numerics)."""
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            parser.error(f"{option} expects KEY=VALUE, got {item!r}")
+        out[key.strip()] = yaml.safe_load(value)
+    return out
