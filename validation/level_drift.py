@@ -49,13 +49,14 @@ FAST_NUMERICS = {"integrator": "verlet", "cfl": 0.3, "pair_precision": "float32"
 RHO0 = 1000.0
 
 
-def scene_for(dx: float, delta: float, end_time: float, numerics: dict):
+def scene_for(dx: float, delta: float, end_time: float, numerics: dict, physics: dict):
     # one snapshot per wave period: every one at the same phase of the wave, whose standing
     # pattern would otherwise alias into the level (sampled every 1 s: a 2.6 s swing of 5 mm)
     snapshots = [float(t) for t in np.arange(0.0, end_time + 1e-9, PERIOD)]
     return composite_breakwater(DEPTH, HEIGHT, PERIOD, dx, end_time=end_time,
                                 name=f"level_drift_delta{delta:g}",
-                                physics={"density_diffusion": delta}, numerics=numerics,
+                                physics={**physics, "density_diffusion": delta},
+                                numerics=numerics,
                                 run={"snapshot_times": snapshots, "snapshot_windows": []},
                                 warn=False)
 
@@ -126,6 +127,9 @@ def main(argv=None) -> int:
     ap.add_argument("--delta", type=float, nargs="+", default=[0.1, 0.02, 0.0])
     ap.add_argument("--numerics", action="append", default=[], metavar="KEY=VALUE",
                     help="a numerics field of the scene (replaces the fast defaults)")
+    ap.add_argument("--physics", action="append", default=[], metavar="KEY=VALUE",
+                    help="a physics field of the scene besides density_diffusion (e.g. "
+                         "density_diffusion_form=renormalized)")
     ap.add_argument("--fit-from", type=float, default=5.0,
                     help="start of the level-rate fit, s (after the lattice's first relaxation)")
     ap.add_argument("--threads", type=int, default=1)
@@ -139,11 +143,12 @@ def main(argv=None) -> int:
     if any(d < 0 for d in args.delta):
         ap.error(f"--delta values must be >= 0, got {args.delta}")
     numerics = key_values(ap, "--numerics", args.numerics) or dict(FAST_NUMERICS)
+    physics = key_values(ap, "--physics", args.physics)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     tasks = []
     for delta in args.delta:
-        scene = scene_for(args.dx, delta, args.end_time, numerics)
+        scene = scene_for(args.dx, delta, args.end_time, numerics, physics)
         path = out / f"scene_delta{delta:g}.yaml"
         write_scene(scene, path)
         tasks.append((str(path), str(out / f"forces_delta{delta:g}.nc"), args.threads))
@@ -152,6 +157,7 @@ def main(argv=None) -> int:
             pool.map(_run, tasks)
     h = scene.numerics.h_factor * args.dx  # the same for every delta
     frames, summary = {}, {"dx_m": args.dx, "end_time_s": args.end_time, "numerics": numerics,
+                           "physics": physics,
                            "fit_from_s": args.fit_from, "runs": {}}
     rows = []
     for delta in args.delta:

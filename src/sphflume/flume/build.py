@@ -35,6 +35,7 @@ def solver_params(scene, max_escaped: int | None = None) -> SolverParams:
         kernel_correction=phy.kernel_correction,
         kernel_correction_at_surface=phy.kernel_correction_at_surface,
         density_diffusion=phy.density_diffusion,
+        density_diffusion_form=phy.density_diffusion_form,
         particle_shifting=phy.particle_shifting,
         shepard_every=phy.shepard_every, shepard_region=bounds,
         wall_ghost_terms=not classic,

@@ -78,6 +78,7 @@ class Physics:
     viscosity: float = 1.0e-6
     artificial_alpha: float = 0.02
     density_diffusion: float = 0.1
+    density_diffusion_form: str = "hydrostatic"
     particle_shifting: float = 0.0
     kernel_correction: bool = True
     kernel_correction_at_surface: bool = False

@@ -74,6 +74,11 @@ properties:
       viscosity: {type: number, minimum: 0, default: 1.0e-6, description: kinematic viscosity nu0, m^2/s}
       artificial_alpha: {type: number, minimum: 0, maximum: 1, default: 0.02, description: Monaghan artificial viscosity alpha (paper 0)}
       density_diffusion: {type: number, minimum: 0, maximum: 1, default: 0.1, description: delta-SPH density diffusion delta (paper 0)}
+      density_diffusion_form:
+        type: string
+        enum: [hydrostatic, renormalized]
+        default: hydrostatic
+        description: "what the density diffusion takes from rho_b - rho_a: hydrostatic (its hydrostatic part, Fourtakas et al. 2019) or renormalized (its linear part from renormalised density gradients, Antuono et al. 2010)"
       particle_shifting: {type: number, minimum: 0, maximum: 1, default: 0.0, description: "interior particle shifting per step, dr = -D h^2 grad C (0 = off): keeps the fluid from compacting; docs/scene.md"}
       kernel_correction: {type: boolean, default: true, description: kernel gradient correction of the pressure term}
       kernel_correction_at_surface: {type: boolean, default: false, description: "apply the kernel gradient correction at the free surface too (SPHysics 2D, the paper); false: blended out where the free surface, not a wall, truncates the kernel"}

@@ -99,9 +99,10 @@ def fluid_fluid_rates(
     n, x, z, u, w, rho, c, mass, p_over_rho2, volume, txx_r2, txz_r2, tzz_r2,
     cell, cell_start, nx, nz,
     h, laminar_viscosity, artificial_alpha, xsph_epsilon, want_gradients,
-    diffusion_delta, ref_sound_speed, rest_density, gravity,
+    diffusion_delta, ref_sound_speed, rest_density, gravity, renormalized, grad_rho_x,
+    grad_rho_z,
     drho_dt, ax, az, pax, paz, m_xx_out, m_xz_out, m_zz_out, gamma_x, gamma_z,
-    dudx, dudz, dwdx, dwdz, xsph_u, xsph_w, visc_max, precision,
+    dudx, dudz, dwdx, dwdz, xsph_u, xsph_w, visc_max, raw_grad_x, raw_grad_z, precision,
 ):
     """Fluid-fluid rates for the first n (active, cell-sorted) fluid particles.
 
@@ -147,10 +148,14 @@ def fluid_fluid_rates(
     # particle-major copies (one or two cache lines per particle instead of one per array:
     # a pair reads 12 values of b and adds 15 to it)
     pos = np.empty((n, 2))
-    inp = np.empty((n, 10), dtype=precision.dtype)
+    inp = np.empty((n, 12 if renormalized else 10), dtype=precision.dtype)
     # a's sums: 16 per particle (two cache lines in float64, one in float32), 17 with XSPH (its
-    # two sums after the rest)
-    acc = np.zeros((n, 17 if xsph_epsilon > 0.0 else 16), dtype=precision.dtype)
+    # two sums after the rest); the raw density gradient of the renormalised diffusion after
+    # those
+    with_xsph = xsph_epsilon > 0.0
+    col_grad = 17 if with_xsph else 15
+    acc = np.zeros((n, col_grad + 2 if renormalized else max(col_grad, 16)),
+                   dtype=precision.dtype)
     for a in prange(n):
         pos[a, 0] = x[a]
         pos[a, 1] = z[a]
@@ -164,6 +169,9 @@ def fluid_fluid_rates(
         inp[a, 7] = txx_r2[a]
         inp[a, 8] = txz_r2[a]
         inp[a, 9] = tzz_r2[a]
+        if renormalized:
+            inp[a, 10] = grad_rho_x[a]
+            inp[a, 11] = grad_rho_z[a]
     n_strips = (nx + STRIP_CELLS - 1) // STRIP_CELLS
     # most candidates a particle can have (own cell + next cell + 3 cells of the next row): the
     # size of the per-strip list of a particle's neighbours within 2h
@@ -216,6 +224,15 @@ def fluid_fluid_rates(
                         if xsph_epsilon > 0.0:
                             s_xu = acc[a, 15]
                             s_xw = acc[a, 16]
+                        s_grx = zero
+                        s_grz = zero
+                        grx_a = zero
+                        grz_a = zero
+                        if renormalized:
+                            s_grx = acc[a, col_grad]
+                            s_grz = acc[a, col_grad + 1]
+                            grx_a = inp[a, 10]
+                            grz_a = inp[a, 11]
                         # pairs (a, b): b after a in its row range, then b in the next row;
                         # first the list of those within 2h (no branch: a candidate is
                         # written, and kept by advancing the count), then the pairs. Indices
@@ -312,7 +329,18 @@ def fluid_fluid_rates(
                             if diffusion_delta > 0.0:
                                 # delta-SPH, hydrostatic part removed (antisymmetric in a, b;
                                 # r^2 + eta^2 in the denominator: bounded for close pairs)
-                                drho_dyn = inp[b, 2] - rhoa - hydrostatic_gradient * rz
+                                if renormalized:
+                                    # Antuono et al. (2010): less the linear part from the
+                                    # renormalised gradients (zero for any linear field)
+                                    drho_ab = inp[b, 2] - rhoa
+                                    drho_dyn = drho_ab + real(0.5) * (
+                                        (grx_a + inp[b, 10]) * rx + (grz_a + inp[b, 11]) * rz)
+                                    s_grx += volb * drho_ab * gx
+                                    s_grz += volb * drho_ab * gz
+                                    acc[b, col_grad] += vola * drho_ab * gx
+                                    acc[b, col_grad + 1] += vola * drho_ab * gz
+                                else:
+                                    drho_dyn = inp[b, 2] - rhoa - hydrostatic_gradient * rz
                                 diff = diffusion_coef * f * drho_dyn * r2 / denom
                                 s_drho += mb * drho - volb * diff
                                 acc[b, 0] += ma * drho + vola * diff
@@ -344,6 +372,9 @@ def fluid_fluid_rates(
                         if xsph_epsilon > 0.0:
                             acc[a, 15] = s_xu
                             acc[a, 16] = s_xw
+                        if renormalized:
+                            acc[a, col_grad] = s_grx
+                            acc[a, col_grad + 1] = s_grz
     for a in prange(n):
         drho_dt[a] = acc[a, 0]
         ax[a] = acc[a, 1]
@@ -366,6 +397,9 @@ def fluid_fluid_rates(
         else:
             xsph_u[a] = 0.0
             xsph_w[a] = 0.0
+        if renormalized:
+            raw_grad_x[a] = acc[a, col_grad]
+            raw_grad_z[a] = acc[a, col_grad + 1]
 
 
 @njit(cache=True, parallel=True, fastmath=True)
@@ -547,6 +581,29 @@ def fluid_wall_forces(
         az[a] += s_az + s_pz - gravity
         drho_dt[a] += s_drho
         near_wall[a] = near
+
+
+@njit(cache=True, parallel=True)
+def renormalised_density_gradient(n, raw_x, raw_z, m_xx, m_xz, m_zz, grad_x, grad_z):
+    """<grad rho>^L_a = M_a^-1 sum_b V_b (rho_b - rho_a) grad_a W_ab (Randles & Libersky
+    1996; the gradient of the renormalised delta-SPH of Antuono et al. 2010), with the fluid
+    particles' M_a of fluid_fluid_rates; exact for a linear density field where walls or the
+    free surface truncate the kernel. Where det M_a <= CORRECTION_MIN_DET (a particle with few
+    neighbours) the raw sum is kept."""
+    for a in prange(n):
+        mxx = m_xx[a]
+        mxz = m_xz[a]
+        mzz = m_zz[a]
+        det = mxx * mzz - mxz * mxz
+        gx = raw_x[a]
+        gz = raw_z[a]
+        if det > CORRECTION_MIN_DET:
+            inv = 1.0 / det
+            grad_x[a] = inv * (mzz * gx - mxz * gz)
+            grad_z[a] = inv * (mxx * gz - mxz * gx)
+        else:
+            grad_x[a] = gx
+            grad_z[a] = gz
 
 
 @njit(cache=True, parallel=True)

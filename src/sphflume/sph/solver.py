@@ -63,6 +63,10 @@ class SolverParams:
     #: wall terms, which tell the two apart; without them the correction applies everywhere)
     kernel_correction_at_surface: bool = False
     density_diffusion: float = 0.1      #: delta of delta-SPH (0: off, the paper's model)
+    #: what the density diffusion takes from rho_b - rho_a: "hydrostatic" (Fourtakas et al.
+    #: 2019) or "renormalized" (the linear part, from renormalised density gradients lagged by
+    #: one stage: Antuono et al. 2010); equations.fluid_fluid_rates
+    density_diffusion_form: str = "hydrostatic"
     #: interior particle shifting per step, dr = -D h^2 grad C (0: off; equations.shift_particles)
     particle_shifting: float = 0.0
     wall_ghost_terms: bool = True       #: pressure-consistent walls (equations.fluid_wall_forces)
@@ -117,6 +121,9 @@ INTEGRATORS = ("predictor_corrector", "verlet")
 #: SolverParams.density_limits (a particle the pressure no longer holds)
 ESCAPE_KINDS = ("top", "x_max", "x_min", "bottom", "density")
 
+#: forms of the density diffusion (SolverParams.density_diffusion_form)
+DIFFUSION_FORMS = ("hydrostatic", "renormalized")
+
 #: working precisions of the pair loop (SolverParams.pair_precision)
 PAIR_PRECISIONS = {"float64": np.float64, "float32": np.float32}
 
@@ -139,7 +146,7 @@ class Solver:
     maps each slot to the particle's index at construction."""
 
     FLUID_FIELDS = ("x", "z", "u", "w", "rho", "mass", "tau_xx", "tau_xz", "tau_zz",
-                    "u_previous", "w_previous", "rho_previous")  # the last three: Verlet's n-1
+                    "grad_rho_x", "grad_rho_z", "u_previous", "w_previous", "rho_previous")  # the last three: Verlet's n-1
 
     def __init__(self, params: SolverParams, fluid_x, fluid_z, fluid_rho, fluid_mass,
                  walls: WallParticles, domain: tuple[float, float, float, float],
@@ -202,6 +209,12 @@ class Solver:
         self.txx_r2, self.txz_r2, self.tzz_r2 = np.zeros(n), np.zeros(n), np.zeros(n)
         self.m_xx, self.m_xz, self.m_zz = np.zeros(n), np.zeros(n), np.zeros(n)
         self.gamma_x, self.gamma_z = np.zeros(n), np.zeros(n)
+        if params.density_diffusion_form not in DIFFUSION_FORMS:
+            raise ValueError(f"density_diffusion_form must be one of {DIFFUSION_FORMS}, got "
+                             f"{params.density_diffusion_form!r}")
+        self._renormalized = (params.density_diffusion_form == "renormalized"
+                              and params.density_diffusion > 0.0)
+        self._raw_grad_x, self._raw_grad_z = np.zeros(n), np.zeros(n)
         self._ghost_table = wall_line_integral_table(params.h_factor)
         # reference truncation of a flat free surface dx/2 above a particle (the blend of the
         # kernel gradient correction, equations.fluid_wall_forces); 0: correction everywhere
@@ -393,10 +406,16 @@ class Solver:
             self.volume, self.txx_r2, self.txz_r2, self.tzz_r2, self.cell, self.cell_start,
             g.nx, g.nz,
             h, prm.laminar_viscosity, prm.artificial_alpha, prm.xsph_epsilon, prm.sps,
-            prm.density_diffusion, c0, prm.rest_density, prm.gravity,
+            prm.density_diffusion, c0, prm.rest_density, prm.gravity, self._renormalized,
+            self.grad_rho_x, self.grad_rho_z,
             self.drho_dt, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz, self.m_zz,
             self.gamma_x, self.gamma_z, self.dudx, self.dudz, self.dwdx, self.dwdz,
-            self.xsph_u, self.xsph_w, self.visc_max, self._pair_precision)
+            self.xsph_u, self.xsph_w, self.visc_max, self._raw_grad_x, self._raw_grad_z,
+            self._pair_precision)
+        if self._renormalized:  # the next stage's gradients (M_a is the fluid particles')
+            equations.renormalised_density_gradient(n, self._raw_grad_x, self._raw_grad_z,
+                                                    self.m_xx, self.m_xz, self.m_zz,
+                                                    self.grad_rho_x, self.grad_rho_z)
         equations.fluid_wall_forces(
             n, self.x, self.z, self.u, self.w, self.rho, self.p, self.c,
             self.wall_x, self.wall_z, self.wall_u, self.wall_w, self.walls.normal_x,
