@@ -2,7 +2,8 @@
 
 The paper's composite breakwater (d = 0.326 m, H = 0.12 m) at --dx, started from the settled
 still-water lattice; each variant turns one term off (SPS, density diffusion, artificial
-viscosity, kernel gradient correction, Shepard filter, pressure-consistent walls); the solver
+viscosity, kernel gradient correction, Shepard filter, pressure-consistent walls) or changes
+it (the renormalised density diffusion); the solver
 alone (no paddle motion, probes or output). The variants are timed in turn,
 --repeats times each (interleaved, so that a change of machine load hits them alike), over
 --steps steps from the same state; reported: median ms per step and the ratio to the full model.
@@ -25,6 +26,7 @@ VARIANTS = {
     "full": {},
     "no_sps": {"sps": False},
     "no_density_diffusion": {"density_diffusion": 0.0},
+    "renormalized_diffusion": {"density_diffusion_form": "renormalized"},
     "no_artificial_viscosity": {"artificial_alpha": 0.0},
     "no_kernel_correction": {"kernel_correction": False},
     "no_shepard": {"shepard_every": 0},
@@ -44,9 +46,11 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=100)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--pair-precision", choices=("float64", "float32"), default="float64")
     args = ap.parse_args(argv)
     numba.set_num_threads(args.threads)
-    scene = composite_breakwater(d=0.326, H=0.12, T=1.3, dx=args.dx, end_time=10.0, warn=False)
+    scene = composite_breakwater(d=0.326, H=0.12, T=1.3, dx=args.dx, end_time=10.0, warn=False,
+                                 numerics={"pair_precision": args.pair_precision})
     solvers = {}
     for name, physics in VARIANTS.items():
         s = solver_for(scene, physics, args.threads)
@@ -65,7 +69,7 @@ def main(argv=None):
     full = statistics.median(times["full"])
     print(f"breakwater d = 0.326 m, dx = {args.dx:g} m: {n} fluid particles, "
           f"{solvers['full'].walls.size} wall particles; threads {args.threads}; "
-          f"{args.steps} steps x {args.repeats}")
+          f"{args.steps} steps x {args.repeats}; pair precision {args.pair_precision}")
     print(f"{'variant':26s} {'ms/step':>8s} {'vs full':>8s}")
     for name in VARIANTS:
         med = statistics.median(times[name])

@@ -22,6 +22,16 @@ Formulas (DESIGN.md section 3; paper section 2; SPHysics 2D v2.2 where the paper
                psi_ab = 2 (rho_b - rho_a - rho0 g (z_a - z_b)/c0^2) (x_b - x_a)/(r^2 + eta^2);
                not in the paper's model (delta = 0 there), it removes the density (pressure)
                noise that the Shepard filter only resets every 30 steps.
+               Renormalised form (density_diffusion_form 'renormalized'; Antuono et al. 2010,
+               Comput. Phys. Commun. 181, eq. 5): rho_b - rho_a less its linear part,
+               psi_ab = 2 (rho_b - rho_a - 1/2 (G_a + G_b).(x_b - x_a)) (x_b - x_a)/(r^2 + eta^2),
+               G_a = M_a^-1 sum_b V_b (rho_b - rho_a) grad_a W_ab the renormalised density
+               gradient (renormalised_density_gradient), taken from the previous stage as the
+               SPS stress is. It vanishes for any linear density field, also where walls or
+               the free surface truncate the kernel; the hydrostatic form vanishes only for the
+               hydrostatic field, and under waves or at a free surface it diffuses the dynamic
+               part (still tank, dx 0.02 m: 6.5 % pressure error near the surface against 1.5 %;
+               docs/scene.md).
 - kernel gradient correction (Bonet & Lok 1999; SPHysics 2D KGC; the paper's "kernel
                correction", Panizzo 2004) of the pressure gradient: the summed pressure term of
                particle a is multiplied by M_a^-1, M_a = -sum_b V_b r_ab (x) grad_a W_ab, which
@@ -56,6 +66,10 @@ from sphflume.sph.neighbours import row_span
 #: smallest det(M_a) for which the kernel gradient correction is applied (full support: 1;
 #: a particle on a flat wall or free surface about 0.5; at a corner about 0.25)
 CORRECTION_MIN_DET = 0.15
+#: smallest det(M_a) for which the density gradient of the renormalised diffusion is
+#: renormalised (a particle in a 90-degree corner of fluid, walled or free: about 0.12; a
+#: splash of a few particles: near 0)
+GRADIENT_MIN_DET = 0.05
 
 
 @njit(cache=True, parallel=True)
@@ -588,7 +602,7 @@ def renormalised_density_gradient(n, raw_x, raw_z, m_xx, m_xz, m_zz, grad_x, gra
     """<grad rho>^L_a = M_a^-1 sum_b V_b (rho_b - rho_a) grad_a W_ab (Randles & Libersky
     1996; the gradient of the renormalised delta-SPH of Antuono et al. 2010), with the fluid
     particles' M_a of fluid_fluid_rates; exact for a linear density field where walls or the
-    free surface truncate the kernel. Where det M_a <= CORRECTION_MIN_DET (a particle with few
+    free surface truncate the kernel. Where det M_a <= GRADIENT_MIN_DET (a particle with few
     neighbours) the raw sum is kept."""
     for a in prange(n):
         mxx = m_xx[a]
@@ -597,7 +611,7 @@ def renormalised_density_gradient(n, raw_x, raw_z, m_xx, m_xz, m_zz, grad_x, gra
         det = mxx * mzz - mxz * mxz
         gx = raw_x[a]
         gz = raw_z[a]
-        if det > CORRECTION_MIN_DET:
+        if det > GRADIENT_MIN_DET:
             inv = 1.0 / det
             grad_x[a] = inv * (mzz * gx - mxz * gz)
             grad_z[a] = inv * (mxx * gz - mxz * gx)

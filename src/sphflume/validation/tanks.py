@@ -60,7 +60,9 @@ def settled_still_tank(width=1.0, depth=0.4, dx=0.02, run_time=2.0, **params):
 class StillTankMetrics:
     max_speed: float                 # m/s
     reference_speed: float           # sqrt(g h), m/s
-    max_pressure_error: float        # relative, below the top two rows
+    max_pressure_error: float        # relative, below the top two rows (the probes' carried
+                                     # pressure, probes.measure.carried_pressure)
+    max_pressure_error_plain: float  # the same with plain Shepard interpolation of P
     surface_level: float             # mean z of the top particle row, m
     zero_pressure_level: float       # fitted level where P = 0, m
     escaped: int
@@ -74,6 +76,14 @@ def still_tank_metrics(solver: Solver, width: float, depth: float, x_probe: floa
     With ``average_time`` > 0 the solver is advanced by that time and the probe pressures are
     averaged over ``samples`` equally spaced instants (the hydrostatic profile is a mean state;
     WCSPH pressure carries acoustic noise of a few cm of head at coarse resolution).
+
+    The probe pressure is the flume's: each particle's pressure carried hydrostatically to the
+    probe's height, Shepard-averaged (probes.measure.carried_pressure). Plain Shepard
+    interpolation of P reads the kernel-weighted centroid's pressure, which lies above a probe
+    on the bottom row (the kernel sees water on one side only): at dx = 0.02 m about 0.3 dx of
+    head low there; its error is reported beside (``max_pressure_error_plain``). A first-order
+    (linear moving least squares) interpolation of P agreed with the carried pressure to 0.4
+    % of the bed pressure (still tank, renormalised density diffusion).
 
     h_s is the level where the SPH pressure vanishes, fitted (slope fixed at rho0 g) as the mean
     of z + P/(rho0 g) over the probes: in SPH that level lies within a fraction of dx of the top
@@ -89,23 +99,33 @@ def still_tank_metrics(solver: Solver, width: float, depth: float, x_probe: floa
     x_probe = width / 2 if x_probe is None else x_probe
     pz = np.arange(dx / 2, surface - 2 * solver.params.smoothing_length + 1e-9, dx / 2)
     px = np.full_like(pz, x_probe)
-    if average_time > 0:
-        pressure = np.zeros_like(pz)
-        for k in range(samples):
+    from sphflume.probes.measure import carried_pressure  # probes build on the solver
+
+    pressure, plain = np.zeros_like(pz), np.zeros_like(pz)
+    n_samples = samples if average_time > 0 else 1
+    for _ in range(n_samples):
+        if average_time > 0:
             solver.run(solver.time + average_time / samples)
-            pressure += interpolate(solver, px, pz)[0] / samples
-        st = solver.fluid_state()
-        act = st["active"]
-    else:
-        pressure, _ = interpolate(solver, px, pz)
+        pressure += carried_pressure(solver, px, pz, pz)[0] / n_samples
+        plain += interpolate(solver, px, pz)[0] / n_samples
+    st = solver.fluid_state()
+    act = st["active"]
     prm = solver.params
-    zero_level = float(np.mean(pz + pressure / (prm.rest_density * prm.gravity)))
-    expected = prm.rest_density * prm.gravity * (zero_level - pz)
-    error = np.abs(pressure - expected) / expected
+    zero_level, error = _hydrostatic_fit(pz, pressure, prm.rest_density * prm.gravity)
+    _, error_plain = _hydrostatic_fit(pz, plain, prm.rest_density * prm.gravity)
     speed = np.hypot(st["u"], st["w"])[act]
     crossed = int(np.sum((st["x"] < 0) | (st["x"] > width) | (st["z"] < 0)))
     return StillTankMetrics(float(speed.max()), math.sqrt(prm.gravity * depth),
-                            float(error.max()), surface, zero_level, solver.escaped_total, crossed)
+                            float(error.max()), float(error_plain.max()), surface, zero_level,
+                            solver.escaped_total, crossed)
+
+
+def _hydrostatic_fit(z, pressure, weight_density):
+    """(h_s, relative error): the zero-pressure level fitted with the slope rho0 g fixed (the
+    mean of z + P/(rho0 g)) and |P - rho0 g (h_s - z)| / (rho0 g (h_s - z)) at each z."""
+    zero_level = float(np.mean(z + pressure / weight_density))
+    expected = weight_density * (zero_level - z)
+    return zero_level, np.abs(pressure - expected) / expected
 
 
 def dam_break(a=0.2, dx=0.01, tank_length_ratio=5.0, **params) -> Solver:
