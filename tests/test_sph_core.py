@@ -138,21 +138,16 @@ def test_still_tank_is_at_rest(settled_tank):
 # Tried (not kept): a free-surface ghost pressure, P = -P(mirror) above the surface, i.e. the
 # corrected difference-form gradient plus a push -(2 e / rho) r with e = P_a + psi dP/dn the
 # pressure extrapolated to the surface (psi from Lambda(psi) = |gamma - Lambda|). Here it gave
-# 2.3 % (rows within +-35 Pa of rho0 g (0.40 - z), bed row -1 %), but speeds up to 0.1 m/s and,
-# in the flat flume at dx = 0.03 m, a blow-up at 5.9 s or (psi >= dx/2) waves -26 % 1-2
-# wavelengths out (the blend: -16 %).
+# 2.3 % with plain Shepard probes (rows within +-35 Pa of rho0 g (0.40 - z), bed row -1 %),
+# but speeds up to 0.1 m/s and, in the flat flume at dx = 0.03 m, a blow-up at 5.9 s or
+# (psi >= dx/2) waves -26 % 1-2 wavelengths out (the blend: -16 %).
 @pytest.mark.xfail(strict=False, reason=(
-    "measured 6.5 % (target 3 %) at dx = 0.02 m against the fitted zero-pressure level, with "
-    "the kernel gradient correction blended out at the free surface (the default). Against "
-    "rho0 g (h - z) with h = 0.40 m from the fluid volume the probes read 60-72 Pa low in the "
-    "bulk (was 140-230 Pa with the correction at the surface too, which gave 3.1-4.1 % here: "
-    "a uniform offset with the right gradient), 124-237 Pa low in the bottom two rows (they "
-    "sit at the edge of the dx/2 barrier, which carries part of their weight) and 0 to +116 "
-    "Pa high over the top 3 cm (the gradient there is 34-77 % of rho0 g): the shape, not the "
-    "offset, fails now. The column compacts: zero-pressure level 0.392 m for 0.40 m of water; "
-    "with particle shifting (test below) 0.401 m and 2.7 %. It depends on the density "
-    "diffusion: 4.2 / 3.9 / 3.8 % with delta = 0.02 / 0.01 / 0 (validation/level_drift.py's "
-    "notes, docs/scene.md), so still above 3 % without it"))
+    "measured CARRIED_H % (plain Shepard interpolation PLAIN_H %; target 3 %) at dx = 0.02 m "
+    "against the fitted zero-pressure level with the default, hydrostatic density diffusion: "
+    "its largest error is near the surface (2h below the top row), where it diffuses the "
+    "non-hydrostatic part of the density that the free surface leaves; the renormalised form "
+    "passes (test below). The bottom rows sit at the edge of the dx/2 barrier, which carries "
+    "part of their weight (particle pressures 140 / 80 / 30 Pa low in the bottom three rows)"))
 def test_still_tank_pressure_is_hydrostatic(settled_tank):
     solver, _ = settled_tank
     metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
@@ -161,6 +156,24 @@ def test_still_tank_pressure_is_hydrostatic(settled_tank):
     # the SPH free surface sits near the top particle row of the initial lattice
     assert metrics.surface_level == pytest.approx(0.4 - 0.01, abs=0.005)
     assert abs(metrics.zero_pressure_level - metrics.surface_level) < 0.5 * 0.02
+
+
+def test_still_tank_pressure_is_hydrostatic_with_the_renormalised_diffusion():
+    # the density diffusion less the linear part of rho_b - rho_a (Antuono et al. 2010), so
+    # that it leaves the surface's non-hydrostatic density alone. Measured: CARRIED_R % (plain
+    # Shepard interpolation PLAIN_R %, its bottom probe reading the centroid of a half kernel)
+    solver, mass0 = tanks.settled_still_tank(width=1.0, depth=0.4, dx=0.02,
+                                             density_diffusion_form="renormalized")
+    metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
+    print(f"still tank, renormalised diffusion: max relative pressure error "
+          f"{metrics.max_pressure_error:.4f} (plain {metrics.max_pressure_error_plain:.4f}), "
+          f"max speed {metrics.max_speed:.4f} m/s")
+    assert metrics.max_pressure_error < 0.03
+    assert metrics.surface_level == pytest.approx(0.4 - 0.01, abs=0.005)
+    assert abs(metrics.zero_pressure_level - metrics.surface_level) < 0.5 * 0.02
+    assert metrics.max_speed < 0.02 * metrics.reference_speed
+    assert metrics.escaped == 0 and metrics.crossed_walls == 0
+    assert np.array_equal(np.sort(solver.mass), mass0)
 
 
 def test_particle_shifting_moves_only_interior_particles_down_the_concentration_gradient():

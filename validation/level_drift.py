@@ -2,8 +2,9 @@
 
 The paper's breakwater at d = 0.326 m, H = 0.08 m, T = 1.3 s (quasi-standing waves, no
 overtopping: the crest is 0.24 m above the still water), run once per density-diffusion
-coefficient δ (``physics.density_diffusion``; default 0.1, 0.02, 0) with a snapshot every
-wave period. From each snapshot (``sphflume.validation.level``):
+coefficient δ (``physics.density_diffusion``; default 0.1, 0.02, 0) and form
+(``physics.density_diffusion_form``: hydrostatic, renormalized; δ = 0 once) with a snapshot
+every wave period. From each snapshot (``sphflume.validation.level``):
 
 - the flume-mean level: the mean over 0.3-4.3 m of the highest particle in each column of
   2 dx, as its change from t = 0 (mm). Waves carry no net area along the flume, so a steady
@@ -13,13 +14,15 @@ wave period. From each snapshot (``sphflume.validation.level``):
   density ρ and summation density Σ m W, both / ρ0: their difference changes only through
   what the continuity equation does not contain, here the density diffusion.
 
-Reported per δ: the level change at the end, its rate fitted over [--fit-from, end] (mm/s),
+Reported per run: the level change at the end, its rate fitted over [--fit-from, end] (mm/s),
 the interior Σ m W − ρ change, the mean wall force over 5 s from --fit-from and over the last
 5 s, wall seconds, escaped particles. No pass/fail criterion: the
 measurement behind docs/scene.md (``density_diffusion``).
 
 Usage: python validation/level_drift.py [--dx 0.04] [--end-time 20] [--delta 0.1 0.02 0]
-                                        [--numerics KEY=VALUE ...] [--threads 1] [--jobs 2]
+                                        [--forms hydrostatic renormalized]
+                                        [--physics KEY=VALUE ...] [--numerics KEY=VALUE ...]
+                                        [--threads 1] [--jobs 2]
                                         [--out validation/out/level_drift] [--replot]
 Numerics default to config/fast.yaml's (Verlet, CFL 0.3, float32 pairs). Writes scene_*.yaml,
 forces_*.nc, snapshots, level.csv, summary.json and level_drift.png/pdf into --out.
@@ -49,13 +52,27 @@ FAST_NUMERICS = {"integrator": "verlet", "cfl": 0.3, "pair_precision": "float32"
 RHO0 = 1000.0
 
 
-def scene_for(dx: float, delta: float, end_time: float, numerics: dict, physics: dict):
+FORMS = ("hydrostatic", "renormalized")
+
+
+def run_key(form: str, delta: float) -> str:
+    """A run's name: the diffusion form and δ ("delta0" for δ = 0: no diffusion, no form)."""
+    return f"delta{delta:g}" if delta == 0 else f"{form}_delta{delta:g}"
+
+
+def run_label(form: str, delta: float) -> str:
+    return "δ = 0" if delta == 0 else f"{form}, δ = {delta:g}"
+
+
+def scene_for(dx: float, form: str, delta: float, end_time: float, numerics: dict,
+              physics: dict):
     # one snapshot per wave period: every one at the same phase of the wave, whose standing
     # pattern would otherwise alias into the level (sampled every 1 s: a 2.6 s swing of 5 mm)
     snapshots = [float(t) for t in np.arange(0.0, end_time + 1e-9, PERIOD)]
     return composite_breakwater(DEPTH, HEIGHT, PERIOD, dx, end_time=end_time,
-                                name=f"level_drift_delta{delta:g}",
-                                physics={**physics, "density_diffusion": delta},
+                                name=f"level_drift_{run_key(form, delta)}",
+                                physics={**physics, "density_diffusion": delta,
+                                         "density_diffusion_form": form},
                                 numerics=numerics,
                                 run={"snapshot_times": snapshots, "snapshot_windows": []},
                                 warn=False)
@@ -104,10 +121,14 @@ def summarise(frame: pd.DataFrame, fit_from: float) -> dict:
 
 def plot(frames: dict, dx: float, numerics: dict, out: Path) -> None:
     fig, (ax1, ax2) = style.figure(1, 2, height=3.6)
-    for delta, frame in frames.items():
-        ax1.plot(frame.time_s, frame.level_change_mm, marker="o", ms=3, label=f"δ = {delta:g}")
-        ax2.plot(frame.time_s, 100.0 * frame.packing_excess, marker="o", ms=3,
-                 label=f"δ = {delta:g}")
+    deltas = sorted({delta for _, delta in frames}, reverse=True)
+    colours = {delta: style.CYCLE[i % len(style.CYCLE)] for i, delta in enumerate(deltas)}
+    for (form, delta), frame in frames.items():
+        look = dict(marker="o" if form == FORMS[0] or delta == 0 else "s", ms=3,
+                    color=colours[delta], ls="-" if form == FORMS[0] or delta == 0 else "--",
+                    label=run_label(form, delta))
+        ax1.plot(frame.time_s, frame.level_change_mm, **look)
+        ax2.plot(frame.time_s, 100.0 * frame.packing_excess, **look)
     ax1.axhline(0.0, color=style.COLORS["grey"], lw=0.8)
     ax1.set(xlabel="t (s)", ylabel="flume-mean level change (mm)",
             title="water level (highest particle per 2 dx column)")
@@ -125,6 +146,8 @@ def main(argv=None) -> int:
     ap.add_argument("--dx", type=float, default=0.04)
     ap.add_argument("--end-time", type=float, default=20.0)
     ap.add_argument("--delta", type=float, nargs="+", default=[0.1, 0.02, 0.0])
+    ap.add_argument("--forms", nargs="+", choices=FORMS, default=list(FORMS),
+                    help="density diffusion forms (physics.density_diffusion_form)")
     ap.add_argument("--numerics", action="append", default=[], metavar="KEY=VALUE",
                     help="a numerics field of the scene (replaces the fast defaults)")
     ap.add_argument("--physics", action="append", default=[], metavar="KEY=VALUE",
@@ -146,12 +169,16 @@ def main(argv=None) -> int:
     physics = key_values(ap, "--physics", args.physics)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    runs = {}  # key -> (form, delta); delta = 0 once, whatever the forms
+    for form in args.forms:
+        for delta in args.delta:
+            runs.setdefault(run_key(form, delta), (form, delta))
     tasks = []
-    for delta in args.delta:
-        scene = scene_for(args.dx, delta, args.end_time, numerics, physics)
-        path = out / f"scene_delta{delta:g}.yaml"
+    for key, (form, delta) in runs.items():
+        scene = scene_for(args.dx, form, delta, args.end_time, numerics, physics)
+        path = out / f"scene_{key}.yaml"
         write_scene(scene, path)
-        tasks.append((str(path), str(out / f"forces_delta{delta:g}.nc"), args.threads))
+        tasks.append((str(path), str(out / f"forces_{key}.nc"), args.threads))
     if not args.replot:  # wall time and escapes are read back from each forces.nc below
         with multiprocessing.get_context("spawn").Pool(min(args.jobs, len(tasks))) as pool:
             pool.map(_run, tasks)
@@ -160,13 +187,13 @@ def main(argv=None) -> int:
                            "physics": physics,
                            "fit_from_s": args.fit_from, "runs": {}}
     rows = []
-    for delta in args.delta:
-        snaps = xr.open_dataset(out / f"forces_delta{delta:g}_snapshots.nc")
+    for key, (form, delta) in runs.items():
+        snaps = xr.open_dataset(out / f"forces_{key}_snapshots.nc")
         frame = measure(snaps, args.dx, h)
         snaps.close()
-        frames[delta] = frame
+        frames[(form, delta)] = frame
         run = summarise(frame, args.fit_from)
-        forces = xr.open_dataset(out / f"forces_delta{delta:g}.nc")
+        forces = xr.open_dataset(out / f"forces_{key}.nc")
         force = forces.wall_force.sel(panel="wall")
         early = force.sel(time=slice(args.fit_from, args.fit_from + 5.0)).mean().item()
         late = force.sel(time=slice(args.end_time - 5.0, args.end_time)).mean().item()
@@ -176,9 +203,10 @@ def main(argv=None) -> int:
                    escaped=int(forces.attrs.get("escaped_total", -1)),
                    particles=int(forces.attrs.get("n_fluid", 0)))
         forces.close()
-        summary["runs"][f"{delta:g}"] = run
-        rows.append(frame.assign(density_diffusion=delta))
-        print(f"delta {delta:g}: level {run['level_change_end_mm']:+.1f} mm at "
+        summary["runs"][key] = dict(density_diffusion_form=form, density_diffusion=delta,
+                                    **run)
+        rows.append(frame.assign(density_diffusion_form=form, density_diffusion=delta))
+        print(f"{run_label(form, delta)}: level {run['level_change_end_mm']:+.1f} mm at "
               f"{frame.time_s.iloc[-1]:.1f} s ({run['level_rate_mm_per_s']:+.3f} mm/s from "
               f"{args.fit_from:g} s), interior packing excess "
               f"{100 * run['packing_excess_end']:+.2f} %, fluid volume "
