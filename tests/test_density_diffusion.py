@@ -19,11 +19,18 @@ def _diffusion_rate(form, slope_x, slope_z):
     return solver, solver.drho_dt[:n].copy()
 
 
+def _hydrostatic_slope(solver):
+    prm = solver.params
+    return -prm.rest_density * prm.gravity / prm.ref_sound_speed ** 2   # kg/m^4
+
+
 def test_renormalised_gradient_is_exact_for_a_linear_field_up_to_walls_and_surface():
     solver, _ = _diffusion_rate("renormalized", 3.0, -12.0)
     n = solver.n_active
-    assert np.allclose(solver.grad_rho_x[:n], 3.0, atol=1e-9)
-    assert np.allclose(solver.grad_rho_z[:n], -12.0, atol=1e-9)
+    # stored less the hydrostatic gradient (what the pair loop adds back)
+    assert np.allclose(solver.diffusion_gradient_x[:n], 3.0, atol=1e-9)
+    assert np.allclose(solver.diffusion_gradient_z[:n], -12.0 - _hydrostatic_slope(solver),
+                       atol=1e-9)
 
 
 @pytest.mark.parametrize("slope_x", [0.0, 3.0])
@@ -35,8 +42,7 @@ def test_renormalised_diffusion_vanishes_for_any_linear_density(slope_x):
 
 def test_hydrostatic_form_vanishes_only_for_the_hydrostatic_gradient():
     solver, _ = _diffusion_rate("hydrostatic", 0.0, 0.0)
-    prm = solver.params
-    slope = -prm.rest_density * prm.gravity / prm.ref_sound_speed ** 2
+    slope = _hydrostatic_slope(solver)
     _, at_rest = _diffusion_rate("hydrostatic", 0.0, slope)
     assert np.max(np.abs(at_rest)) < 1e-8
     # a horizontal gradient (a wave's dynamic pressure) is diffused where the kernel is
@@ -48,3 +54,4 @@ def test_hydrostatic_form_vanishes_only_for_the_hydrostatic_gradient():
 def test_unknown_diffusion_form_is_refused():
     with pytest.raises(ValueError, match="density_diffusion_form must be one of"):
         tanks.still_tank(width=0.4, depth=0.2, dx=0.02, density_diffusion_form="fourier")
+

@@ -32,7 +32,7 @@ from sphflume.waves.paddle import ABSORPTION_GAUGE_DX
 
 #: solver arrays saved in a checkpoint (current, cell-sorted order)
 _STATE_ARRAYS = ("x", "z", "u", "w", "rho", "mass", "tau_xx", "tau_xz", "tau_zz",
-                 "grad_rho_x", "grad_rho_z", "u_previous", "w_previous", "rho_previous", "particle_id", "active")
+                 "diffusion_gradient_x", "diffusion_gradient_z", "u_previous", "w_previous", "rho_previous", "particle_id", "active")
 #: how often (steps) the neighbour count is sampled for the cost figures
 _PAIR_SAMPLE_EVERY = 200
 
@@ -264,7 +264,7 @@ class FlumeRun:
             self._restore_fine(arrays, meta["refinement"])
         s = self.solver
         for k in _STATE_ARRAYS:
-            if k.startswith("grad_rho") and f"solver.{k}" not in arrays:
+            if k.startswith("diffusion_gradient") and f"solver.{k}" not in arrays:
                 continue  # a checkpoint from before the renormalised diffusion: recomputed
             getattr(s, k)[:] = arrays[f"solver.{k}"]
         s.time, s.step_count, s.dt = float(meta["time"]), int(meta["step"]), float(meta["dt"])

@@ -113,8 +113,8 @@ def fluid_fluid_rates(
     n, x, z, u, w, rho, c, mass, p_over_rho2, volume, txx_r2, txz_r2, tzz_r2,
     cell, cell_start, nx, nz,
     h, laminar_viscosity, artificial_alpha, xsph_epsilon, want_gradients,
-    diffusion_delta, ref_sound_speed, rest_density, gravity, renormalized, grad_rho_x,
-    grad_rho_z,
+    diffusion_delta, ref_sound_speed, rest_density, gravity, renormalized,
+    diffusion_gradient_x, diffusion_gradient_z,
     drho_dt, ax, az, pax, paz, m_xx_out, m_xz_out, m_zz_out, gamma_x, gamma_z,
     dudx, dudz, dwdx, dwdz, xsph_u, xsph_w, visc_max, raw_grad_x, raw_grad_z, precision,
 ):
@@ -126,6 +126,9 @@ def fluid_fluid_rates(
     gamma_a = sum_b V_b grad_a W_ab (gamma_x, gamma_z); velocity gradients dudx.. when
     want_gradients (for SPS); the XSPH velocity correction when xsph_epsilon > 0; and, for the
     time step of Monaghan & Kos (1999), visc_max[a] = max_b |h v_ab.r_ab / (r^2 + eta^2)|.
+    With ``renormalized`` the density diffusion takes the linear part of rho_b - rho_a off
+    with diffusion_gradient_x/z (renormalised_density_gradient of the previous stage) and the
+    raw density-gradient sums sum_b V_b (rho_b - rho_a) grad_a W_ab go to raw_grad_x/z.
     The per-particle factors come from particle_terms. Kernel gradient (Johnson et al. 1996):
     grad_a W = F r_ab with F = 3/(2 pi h^3) (1/(2h) - 1/r).
 
@@ -184,8 +187,8 @@ def fluid_fluid_rates(
         inp[a, 8] = txz_r2[a]
         inp[a, 9] = tzz_r2[a]
         if renormalized:
-            inp[a, 10] = grad_rho_x[a]
-            inp[a, 11] = grad_rho_z[a]
+            inp[a, 10] = diffusion_gradient_x[a]
+            inp[a, 11] = diffusion_gradient_z[a]
     n_strips = (nx + STRIP_CELLS - 1) // STRIP_CELLS
     # most candidates a particle can have (own cell + next cell + 3 cells of the next row): the
     # size of the per-strip list of a particle's neighbours within 2h
@@ -344,10 +347,12 @@ def fluid_fluid_rates(
                                 # delta-SPH, hydrostatic part removed (antisymmetric in a, b;
                                 # r^2 + eta^2 in the denominator: bounded for close pairs)
                                 if renormalized:
-                                    # Antuono et al. (2010): less the linear part from the
-                                    # renormalised gradients (zero for any linear field)
+                                    # Antuono et al. (2010): less the linear part, from the
+                                    # renormalised gradients less the hydrostatic one
+                                    # (renormalised_density_gradient; zero for any linear
+                                    # field)
                                     drho_ab = inp[b, 2] - rhoa
-                                    drho_dyn = drho_ab + real(0.5) * (
+                                    drho_dyn = drho_ab - hydrostatic_gradient * rz + real(0.5) * (
                                         (grx_a + inp[b, 10]) * rx + (grz_a + inp[b, 11]) * rz)
                                     s_grx += volb * drho_ab * gx
                                     s_grz += volb * drho_ab * gz
@@ -598,12 +603,20 @@ def fluid_wall_forces(
 
 
 @njit(cache=True, parallel=True)
-def renormalised_density_gradient(n, raw_x, raw_z, m_xx, m_xz, m_zz, grad_x, grad_z):
-    """<grad rho>^L_a = M_a^-1 sum_b V_b (rho_b - rho_a) grad_a W_ab (Randles & Libersky
-    1996; the gradient of the renormalised delta-SPH of Antuono et al. 2010), with the fluid
-    particles' M_a of fluid_fluid_rates; exact for a linear density field where walls or the
-    free surface truncate the kernel. Where det M_a <= GRADIENT_MIN_DET (a particle with few
-    neighbours) the raw sum is kept."""
+def renormalised_density_gradient(n, raw_x, raw_z, m_xx, m_xz, m_zz, hydrostatic_gradient,
+                                  out_x, out_z):
+    """The gradient term of the renormalised density diffusion, per particle:
+
+        G~_a = <grad rho>^L_a - grad rho_hydrostatic,
+        <grad rho>^L_a = M_a^-1 sum_b V_b (rho_b - rho_a) grad_a W_ab
+
+    (Randles & Libersky 1996; Antuono et al. 2010), M_a the fluid particles' correction matrix
+    of fluid_fluid_rates, ``raw`` the sum, grad rho_hydrostatic = (0, -rho0 g / c0^2)
+    (``hydrostatic_gradient`` = rho0 g / c0^2, which the pair loop takes off with the
+    hydrostatic form's term). <grad rho>^L is exact for a linear density field where walls
+    or the free surface truncate the kernel. Where det M_a <= GRADIENT_MIN_DET (a particle
+    with few neighbours) the raw sum is taken.
+    """
     for a in prange(n):
         mxx = m_xx[a]
         mxz = m_xz[a]
@@ -613,11 +626,9 @@ def renormalised_density_gradient(n, raw_x, raw_z, m_xx, m_xz, m_zz, grad_x, gra
         gz = raw_z[a]
         if det > GRADIENT_MIN_DET:
             inv = 1.0 / det
-            grad_x[a] = inv * (mzz * gx - mxz * gz)
-            grad_z[a] = inv * (mxx * gz - mxz * gx)
-        else:
-            grad_x[a] = gx
-            grad_z[a] = gz
+            gx, gz = inv * (mzz * gx - mxz * gz), inv * (mxx * gz - mxz * gx)
+        out_x[a] = gx
+        out_z[a] = gz + hydrostatic_gradient
 
 
 @njit(cache=True, parallel=True)

@@ -146,7 +146,7 @@ class Solver:
     maps each slot to the particle's index at construction."""
 
     FLUID_FIELDS = ("x", "z", "u", "w", "rho", "mass", "tau_xx", "tau_xz", "tau_zz",
-                    "grad_rho_x", "grad_rho_z", "u_previous", "w_previous", "rho_previous")  # the last three: Verlet's n-1
+                    "diffusion_gradient_x", "diffusion_gradient_z", "u_previous", "w_previous", "rho_previous")  # the last three: Verlet's n-1
 
     def __init__(self, params: SolverParams, fluid_x, fluid_z, fluid_rho, fluid_mass,
                  walls: WallParticles, domain: tuple[float, float, float, float],
@@ -212,7 +212,7 @@ class Solver:
         if params.density_diffusion_form not in DIFFUSION_FORMS:
             raise ValueError(f"density_diffusion_form must be one of {DIFFUSION_FORMS}, got "
                              f"{params.density_diffusion_form!r}")
-        self._renormalized = (params.density_diffusion_form == "renormalized"
+        self._renormalized = (params.density_diffusion_form != "hydrostatic"
                               and params.density_diffusion > 0.0)
         self._raw_grad_x, self._raw_grad_z = np.zeros(n), np.zeros(n)
         self._ghost_table = wall_line_integral_table(params.h_factor)
@@ -407,15 +407,16 @@ class Solver:
             g.nx, g.nz,
             h, prm.laminar_viscosity, prm.artificial_alpha, prm.xsph_epsilon, prm.sps,
             prm.density_diffusion, c0, prm.rest_density, prm.gravity, self._renormalized,
-            self.grad_rho_x, self.grad_rho_z,
+            self.diffusion_gradient_x, self.diffusion_gradient_z,
             self.drho_dt, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz, self.m_zz,
             self.gamma_x, self.gamma_z, self.dudx, self.dudz, self.dwdx, self.dwdz,
             self.xsph_u, self.xsph_w, self.visc_max, self._raw_grad_x, self._raw_grad_z,
             self._pair_precision)
         if self._renormalized:  # the next stage's gradients (M_a is the fluid particles')
-            equations.renormalised_density_gradient(n, self._raw_grad_x, self._raw_grad_z,
-                                                    self.m_xx, self.m_xz, self.m_zz,
-                                                    self.grad_rho_x, self.grad_rho_z)
+            equations.renormalised_density_gradient(
+                n, self._raw_grad_x, self._raw_grad_z, self.m_xx, self.m_xz, self.m_zz,
+                prm.rest_density * prm.gravity / (c0 * c0),
+                self.diffusion_gradient_x, self.diffusion_gradient_z)
         equations.fluid_wall_forces(
             n, self.x, self.z, self.u, self.w, self.rho, self.p, self.c,
             self.wall_x, self.wall_z, self.wall_u, self.wall_w, self.walls.normal_x,

@@ -82,8 +82,9 @@ def still_tank_metrics(solver: Solver, width: float, depth: float, x_probe: floa
     interpolation of P reads the kernel-weighted centroid's pressure, which lies above a probe
     on the bottom row (the kernel sees water on one side only): at dx = 0.02 m about 0.3 dx of
     head low there; its error is reported beside (``max_pressure_error_plain``). A first-order
-    (linear moving least squares) interpolation of P agreed with the carried pressure to 0.4
-    % of the bed pressure (still tank, renormalised density diffusion).
+    (linear moving least squares) interpolation of P, which assumes nothing about the field,
+    read within 0.5 % of the carried pressure at the bed probe (a test build, still tank,
+    renormalised density diffusion: 2.4 against 1.9 % error, plain Shepard 3.9 %).
 
     h_s is the level where the SPH pressure vanishes, fitted (slope fixed at rho0 g) as the mean
     of z + P/(rho0 g) over the probes: in SPH that level lies within a fraction of dx of the top
