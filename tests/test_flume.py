@@ -18,6 +18,7 @@ def _scene(tmp_path, name, end_time, height=0.12, numerics=None, **run):
         import yaml
         doc = yaml.safe_load(path.read_text())
         doc["physics"]["settle_time"] = run.pop("settle_time", doc["physics"]["settle_time"])
+        doc["physics"].update(run.pop("physics", {}))
         doc["run"].update(run)
         path.write_text(yaml.safe_dump(doc))
     return path
@@ -112,11 +113,15 @@ def test_output_is_cf_style_and_complete(still_run):
     assert np.median(np.diff(ds.time.values)) <= 1.0e-3 + 2e-4
 
 
-@pytest.mark.parametrize("integrator", ["predictor_corrector", "verlet"])
-def test_resume_gives_the_same_force_series(tmp_path, integrator):
-    # with Verlet the n-1 state and the last step travel in the checkpoint too
+@pytest.mark.parametrize("integrator, diffusion_form", [
+    ("predictor_corrector", "hydrostatic"), ("verlet", "hydrostatic"),
+    ("predictor_corrector", "renormalized")])
+def test_resume_gives_the_same_force_series(tmp_path, integrator, diffusion_form):
+    # with Verlet the n-1 state and the last step travel in the checkpoint too; with the
+    # renormalised diffusion its lagged density gradients
     path = _scene(tmp_path, "ckpt", end_time=0.3, numerics={"integrator": integrator},
-                  checkpoint_interval=0.1, settle_time=0.0)
+                  checkpoint_interval=0.1, settle_time=0.0,
+                  physics={"density_diffusion_form": diffusion_form})
     full = FlumeRun(path, tmp_path / "full" / "forces.nc", progress=False).run()
     cut = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
     assert cut.run(stop_at=0.15) is None

@@ -195,9 +195,10 @@ def test_particle_shifting_moves_only_interior_particles_down_the_concentration_
 
 def test_particle_shifting_keeps_the_still_tank_from_compacting():
     # without shifting the column compacts (zero-pressure level 0.392 m for 0.40 m of water,
-    # pressure 6.5 % off: the xfail above); shifting the interior keeps its spacing. Measured
-    # (max pressure error / largest speed at 2.5 s): D = 0.05: 3.1 % / 0.010 m/s, D = 0.1:
-    # 2.7 % / 0.054, D = 0.2: 2.7 % / 0.021 (the speed is one particle's, noisy)
+    # pressure 5.3 % off: the xfail above); shifting the interior keeps its spacing. Measured
+    # (max pressure error with plain Shepard probes / largest speed at 2.5 s): D = 0.05:
+    # 3.1 % / 0.010 m/s, D = 0.1: 2.7 % / 0.054, D = 0.2: 2.7 % / 0.021 (the speed is one
+    # particle's, noisy); with the carried probe D = 0.2 gives 0.8 %
     solver, mass0 = tanks.settled_still_tank(width=1.0, depth=0.4, dx=0.02,
                                              particle_shifting=0.2)
     metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)

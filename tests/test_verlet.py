@@ -32,7 +32,7 @@ def test_verlet_step_is_exact_for_a_constant_acceleration_with_uneven_steps():
 
 def test_verlet_still_tank_stays_at_rest():
     # measured (1.0 m x 0.4 m, dx = 0.02 m, 2 s after the settle): max speed 0.029 m/s (1.5 %
-    # of sqrt(g h)), pressure error 4.2 % (predictor-corrector 6.5 %: the xfail in
+    # of sqrt(g h)), pressure error 3.7 % (predictor-corrector 5.3 %: the xfail in
     # test_sph_core), in 15,432 steps as the predictor-corrector's 15,430, at half the rates
     solver, mass0 = tanks.settled_still_tank(width=1.0, depth=0.4, dx=0.02,
                                              integrator="verlet")

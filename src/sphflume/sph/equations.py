@@ -30,8 +30,9 @@ Formulas (DESIGN.md section 3; paper section 2; SPHysics 2D v2.2 where the paper
                SPS stress is. It vanishes for any linear density field, also where walls or
                the free surface truncate the kernel; the hydrostatic form vanishes only for the
                hydrostatic field, and under waves or at a free surface it diffuses the dynamic
-               part (still tank, dx 0.02 m: 6.5 % pressure error near the surface against 1.5 %;
-               docs/scene.md).
+               part (still tank at dx 0.02 m, largest pressure error 5.3 %, 2h below the top
+               row, against 2.7 %; but the renormalised form leaves long density waves
+               undamped: largest speed 0.040 against 0.016 m/s; docs/scene.md).
 - kernel gradient correction (Bonet & Lok 1999; SPHysics 2D KGC; the paper's "kernel
                correction", Panizzo 2004) of the pressure gradient: the summed pressure term of
                particle a is multiplied by M_a^-1, M_a = -sum_b V_b r_ab (x) grad_a W_ab, which
