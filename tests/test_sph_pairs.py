@@ -35,13 +35,17 @@ def fluid_rates(kernel, solver, xsph_epsilon=0.5, precision=np.float64):
     loop takes its working precision as an array of that dtype (the gather loop has none)."""
     prm, g = solver.params, solver.grid
     out = {name: np.zeros(solver.n) for name in OUTPUTS}
-    extra = () if kernel is gather_fluid_fluid_rates else (np.empty(0, dtype=precision),)
-    kernel(solver.n_active, solver.x, solver.z, solver.u, solver.w, solver.rho, solver.c,
-           solver.mass, solver.p_over_rho2, solver.volume, solver.txx_r2, solver.txz_r2,
-           solver.tzz_r2, solver.cell, solver.cell_start, g.nx, g.nz, prm.smoothing_length,
-           prm.laminar_viscosity, prm.artificial_alpha, xsph_epsilon, True,
-           prm.density_diffusion, prm.ref_sound_speed, prm.rest_density, prm.gravity,
-           *out.values(), *extra)
+    head = (solver.n_active, solver.x, solver.z, solver.u, solver.w, solver.rho, solver.c,
+            solver.mass, solver.p_over_rho2, solver.volume, solver.txx_r2, solver.txz_r2,
+            solver.tzz_r2, solver.cell, solver.cell_start, g.nx, g.nz, prm.smoothing_length,
+            prm.laminar_viscosity, prm.artificial_alpha, xsph_epsilon, True,
+            prm.density_diffusion, prm.ref_sound_speed, prm.rest_density, prm.gravity)
+    if kernel is gather_fluid_fluid_rates:
+        kernel(*head, *out.values())
+    else:  # the hydrostatic diffusion form (no lagged gradients in, no raw sums out)
+        unused = np.zeros(solver.n)
+        kernel(*head, False, unused, unused, *out.values(), unused, unused,
+               np.empty(0, dtype=precision))
     return out
 
 
