@@ -32,7 +32,8 @@ from sphflume.waves.paddle import ABSORPTION_GAUGE_DX
 
 #: solver arrays saved in a checkpoint (current, cell-sorted order)
 _STATE_ARRAYS = ("x", "z", "u", "w", "rho", "mass", "tau_xx", "tau_xz", "tau_zz",
-                 "diffusion_gradient_x", "diffusion_gradient_z", "u_previous", "w_previous", "rho_previous", "particle_id", "active")
+                 "diffusion_gradient_x", "diffusion_gradient_z", "u_previous", "w_previous",
+                 "rho_previous", "particle_id", "active")
 #: how often (steps) the neighbour count is sampled for the cost figures
 _PAIR_SAMPLE_EVERY = 200
 

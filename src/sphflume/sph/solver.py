@@ -145,8 +145,11 @@ class Solver:
     """2D WCSPH solver (paper section 2). Fluid arrays are kept cell-sorted; ``particle_id``
     maps each slot to the particle's index at construction."""
 
+    #: the last three: Verlet's n-1; diffusion_gradient_*: the renormalised diffusion's lagged
+    #: density gradient, less the hydrostatic one (equations.renormalised_density_gradient)
     FLUID_FIELDS = ("x", "z", "u", "w", "rho", "mass", "tau_xx", "tau_xz", "tau_zz",
-                    "diffusion_gradient_x", "diffusion_gradient_z", "u_previous", "w_previous", "rho_previous")  # the last three: Verlet's n-1
+                    "diffusion_gradient_x", "diffusion_gradient_z",
+                    "u_previous", "w_previous", "rho_previous")
 
     def __init__(self, params: SolverParams, fluid_x, fluid_z, fluid_rho, fluid_mass,
                  walls: WallParticles, domain: tuple[float, float, float, float],
