@@ -193,6 +193,14 @@ def test_split_daughters_are_in_the_fluid_and_the_snapshot_ids(tmp_path):
     before, after = snaps.active.values
     assert before.sum() == n_coarse and np.all(before[::4] == 1)  # mother i at index 4 i
     assert after.sum() == 4 * n_coarse
+    # the flume-mean level keeps the coarse columns across the split (fewer particles per
+    # column would read a rough surface lower): no step at the split
+    assert job.level_column_width == pytest.approx(2 * 0.04)
+    forces = xr.open_dataset(tmp_path / "out" / "forces.nc", decode_timedelta=False)
+    level = forces.flume_level.values
+    t = forces.time.values
+    step = level[t > 0.1][0] - level[t <= 0.1][-1]
+    assert abs(step) < 0.25 * 0.02, step
 
 
 # --------------------------------------------------------------------- checkpoint / resume

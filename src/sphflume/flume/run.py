@@ -138,6 +138,7 @@ class FlumeRun:
         fluid_x = self.solver.x[: self.solver.n]
         reach = 0.5 * self.paddle.stroke + 2.0 * dx if self.paddle is not None else 0.0
         self.level_x = (float(fluid_x.min()) - 0.5 * dx + reach, float(fluid_x.max()) + 0.5 * dx)
+        self.level_column_width = 2.0 * dx  # the scene's dx: kept across a split
         self.pair_samples = []
         self.wall_seconds_before = 0.0
         self.progress = Progress(run.end_time) if progress else None
@@ -201,7 +202,7 @@ class FlumeRun:
         n = s.n_active
         values = {"escaped_particles": s.escaped_total + self.refine_info.get("dropped", 0),
                   "fluid_volume": float(np.sum(s.mass[:n] / s.rho[:n])),
-                  "flume_level": flume_level(s, *self.level_x)}
+                  "flume_level": flume_level(s, *self.level_x, self.level_column_width)}
         if self.probes.probe_x.size:
             p, dry = self.probes.pressures(s)
             values["probe_pressure"] = p

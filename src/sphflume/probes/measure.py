@@ -226,13 +226,18 @@ def mean_column_top(n, x, z, x_lo: float, x_hi: float, width: float) -> float:
     return float(top.mean()) if top.size else float("nan")
 
 
-def flume_level(solver: Solver, x_lo: float, x_hi: float) -> float:
+def flume_level(solver: Solver, x_lo: float, x_hi: float,
+                column_width: float | None = None) -> float:
     """Flume-mean free-surface elevation above still water (m): the highest active fluid
-    particle of each column 2 dx wide over [x_lo, x_hi), plus dx/2 (the top row's half
-    spacing), averaged over the columns that hold one. Waves carry no net area along the
-    flume, so its change from t = 0 is a change of the fluid's area, which the fluid volume
-    sum(m/rho) misses where the particles pack closer than their volumes say (docs/output.md;
-    validation/level_drift.py). A splash above a column lifts it while it flies."""
+    particle of each column ``column_width`` wide (default 2 dx) over [x_lo, x_hi), plus dx/2
+    (the top row's half spacing), averaged over the columns that hold one. Waves carry no net
+    area along the flume, so its change from t = 0 is a change of the fluid's area, which the
+    fluid volume sum(m/rho) misses where the particles pack closer than their volumes say
+    (docs/output.md; validation/level_drift.py). A splash above a column lifts it while it
+    flies. The highest of fewer particles is lower on a rough surface, so a run keeps one
+    width throughout (a split run its coarse one: with columns halved at the split the mean
+    stepped down 3 mm within 0.02 s, docs/refinement.md)."""
     dx = solver.params.dx
-    top = mean_column_top(solver.n_active, solver.x, solver.z, x_lo, x_hi, 2.0 * dx)
+    width = 2.0 * dx if column_width is None else column_width
+    top = mean_column_top(solver.n_active, solver.x, solver.z, x_lo, x_hi, width)
     return top + 0.5 * dx - solver.params.still_water_level
