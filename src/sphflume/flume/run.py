@@ -266,8 +266,6 @@ class FlumeRun:
             self._restore_fine(arrays, meta["refinement"])
         s = self.solver
         for k in _STATE_ARRAYS:
-            if k.startswith("diffusion_gradient") and f"solver.{k}" not in arrays:
-                continue  # a checkpoint from before the renormalised diffusion: recomputed
             getattr(s, k)[:] = arrays[f"solver.{k}"]
         s.time, s.step_count, s.dt = float(meta["time"]), int(meta["step"]), float(meta["dt"])
         s.escaped_total = int(meta["escaped_total"])

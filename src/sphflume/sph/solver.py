@@ -217,7 +217,9 @@ class Solver:
                              f"{params.density_diffusion_form!r}")
         self._renormalized = (params.density_diffusion_form != "hydrostatic"
                               and params.density_diffusion > 0.0)
-        self._raw_grad_x, self._raw_grad_z = np.zeros(n), np.zeros(n)
+        # the pair loop's raw density-gradient sums (written only for the renormalised form)
+        n_raw = n if self._renormalized else 0
+        self._raw_grad_x, self._raw_grad_z = np.zeros(n_raw), np.zeros(n_raw)
         self._ghost_table = wall_line_integral_table(params.h_factor)
         # reference truncation of a flat free surface dx/2 above a particle (the blend of the
         # kernel gradient correction, equations.fluid_wall_forces); 0: correction everywhere

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sphflume.probes.measure import carried_pressure
 from sphflume.sph.boundary import polyline_wall
 from sphflume.sph.eos import hydrostatic_density
 from sphflume.sph.solver import Solver, SolverParams, interpolate
@@ -100,8 +101,6 @@ def still_tank_metrics(solver: Solver, width: float, depth: float, x_probe: floa
     x_probe = width / 2 if x_probe is None else x_probe
     pz = np.arange(dx / 2, surface - 2 * solver.params.smoothing_length + 1e-9, dx / 2)
     px = np.full_like(pz, x_probe)
-    from sphflume.probes.measure import carried_pressure  # probes build on the solver
-
     pressure, plain = np.zeros_like(pz), np.zeros_like(pz)
     n_samples = samples if average_time > 0 else 1
     for _ in range(n_samples):
