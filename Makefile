@@ -25,7 +25,7 @@ results: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES) --profile workflow/profiles/local
 
 test: $(STAMP)
-	$(BIN)/python -m pytest tests
+	$(BIN)/python -m pytest -n $(CORES) --dist loadfile tests
 
 lint: $(STAMP)
 	$(BIN)/snakemake --lint

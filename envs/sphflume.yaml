@@ -22,6 +22,7 @@ dependencies:
   - pyyaml>=6
   - jsonschema>=4.20
   - pytest>=8
+  - pytest-xdist>=3.5
   - hypothesis>=6.90
   - pip:
       - -e ../
