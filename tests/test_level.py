@@ -82,3 +82,18 @@ def test_continuity_density_tracks_the_summation_density_where_the_support_is_fu
     mismatch = (after["rho"][ids] - before["rho"][ids]) - change
     assert ids.size > 50 and np.abs(change).max() > 1.0      # kg/m^3: the particles moved
     assert np.abs(mismatch).max() < 1e-3 * np.abs(change).max()
+
+
+def test_bed_row_fill_counts_the_bottom_row_per_spacing():
+    from sphflume.validation.level import bed_row_fill
+
+    dx = 0.04
+    xs = np.arange(dx / 2, 2.0, dx)
+    x = np.concatenate([xs, xs, [np.nan]])
+    z = np.concatenate([np.full(xs.size, dx / 2), np.full(xs.size, 1.5 * dx), [0.01]])
+    assert bed_row_fill(x, z, 0.0, 2.0, 0.0, dx) == pytest.approx(1.0)
+    # a particle of the second row that drops into the bed row: one more per 2 m
+    z[3 * xs.size // 2] = 0.9 * dx
+    assert bed_row_fill(x, z, 0.0, 2.0, 0.0, dx) == pytest.approx(1.0 + dx / 2.0)
+    with pytest.raises(ValueError, match="spacing > 0"):
+        bed_row_fill(x, z, 0.0, 2.0, 0.0, 0.0)

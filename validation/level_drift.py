@@ -12,7 +12,10 @@ every wave period. From each snapshot (``sphflume.validation.level``):
 - in the interior (0.5 < x < 3.4 m; z more than 2h above the bed and 2h below the wave
   troughs, so that no wall or free surface is within the kernel's reach) the mean continuity
   density ρ and summation density Σ m W, both / ρ0: their difference changes only through
-  what the continuity equation does not contain, here the density diffusion.
+  what the continuity equation does not contain, here the density diffusion;
+- the bed row: particles less than dx above the bed over 0.5-3.4 m per dx of bed (1 on the
+  initial lattice; ``sphflume.validation.level.bed_row_fill``). It rises as the bed row takes
+  in particles from the row above.
 
 Reported per run: the level change at the end, its rate fitted over [--fit-from, end] (mm/s),
 the interior Σ m W − ρ change, the mean wall force over 5 s from --fit-from and over the last
@@ -42,7 +45,7 @@ from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.scene.breakwater import composite_breakwater
 from sphflume.sph.kernel import SUPPORT
-from sphflume.validation.level import flume_mean_level, interior, summation_density
+from sphflume.validation.level import bed_row_fill, flume_mean_level, interior, summation_density
 from sphflume.validation.waves import key_values, run_flume
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.08, 1.3
@@ -100,7 +103,8 @@ def measure(snapshots: xr.Dataset, dx: float, h: float) -> pd.DataFrame:
                      "fluid_volume_m2": float(np.nansum(mass / rho)),
                      "interior_particles": int(inner.size),
                      "interior_density": float(np.mean(rho[inner]) / RHO0),
-                     "interior_summation_density": float(np.mean(sums) / RHO0)})
+                     "interior_summation_density": float(np.mean(sums) / RHO0),
+                     "bed_row_fill": bed_row_fill(x, z, *INTERIOR_X, 0.0, dx)})
     frame = pd.DataFrame(rows)
     frame["level_change_mm"] = 1000.0 * (frame.level_m - frame.level_m.iloc[0])
     gap = frame.interior_summation_density - frame.interior_density
@@ -115,12 +119,13 @@ def summarise(frame: pd.DataFrame, fit_from: float) -> dict:
     return {"level_change_end_mm": float(frame.level_change_mm.iloc[-1]),
             "level_rate_mm_per_s": rate,
             "packing_excess_end": float(frame.packing_excess.iloc[-1]),
+            "bed_row_fill_end": float(frame.bed_row_fill.iloc[-1]),
             "fluid_volume_change_rel": float(frame.fluid_volume_m2.iloc[-1]
                                              / frame.fluid_volume_m2.iloc[0] - 1.0)}
 
 
 def plot(frames: dict, dx: float, numerics: dict, out: Path) -> None:
-    fig, (ax1, ax2) = style.figure(1, 2, height=3.6)
+    fig, (ax1, ax2, ax3) = style.figure(1, 3, height=3.6)
     deltas = sorted({delta for _, delta in frames}, reverse=True)
     colours = {delta: style.CYCLE[i % len(style.CYCLE)] for i, delta in enumerate(deltas)}
     for (form, delta), frame in frames.items():
@@ -129,12 +134,16 @@ def plot(frames: dict, dx: float, numerics: dict, out: Path) -> None:
                     label=run_label(form, delta))
         ax1.plot(frame.time_s, frame.level_change_mm, **look)
         ax2.plot(frame.time_s, 100.0 * frame.packing_excess, **look)
+        ax3.plot(frame.time_s, frame.bed_row_fill, **look)
     ax1.axhline(0.0, color=style.COLORS["grey"], lw=0.8)
     ax1.set(xlabel="t (s)", ylabel="flume-mean level change (mm)",
             title="water level (highest particle per 2 dx column)")
     ax2.axhline(0.0, color=style.COLORS["grey"], lw=0.8)
     ax2.set(xlabel="t (s)", ylabel="change of (Σ m W − ρ) / ρ0 (%)",
             title="interior: packing the density does not see")
+    ax3.axhline(1.0, color=style.COLORS["grey"], lw=0.8)
+    ax3.set(xlabel="t (s)", ylabel="particles per dx of bed, z < dx",
+            title=f"bed row, {INTERIOR_X[0]}-{INTERIOR_X[1]} m (lattice: 1)")
     ax1.legend()
     style.note(fig, f"Breakwater d = {DEPTH} m, H = {HEIGHT} m, T = {PERIOD} s, dx = {dx} m; "
                     f"numerics {numerics}; validation/level_drift.py")
@@ -209,7 +218,8 @@ def main(argv=None) -> int:
         print(f"{run_label(form, delta)}: level {run['level_change_end_mm']:+.1f} mm at "
               f"{frame.time_s.iloc[-1]:.1f} s ({run['level_rate_mm_per_s']:+.3f} mm/s from "
               f"{args.fit_from:g} s), interior packing excess "
-              f"{100 * run['packing_excess_end']:+.2f} %, fluid volume "
+              f"{100 * run['packing_excess_end']:+.2f} %, bed row "
+              f"{run['bed_row_fill_end']:.2f} per dx, fluid volume "
               f"{100 * run['fluid_volume_change_rel']:+.3f} %, mean wall force "
               f"{run['mean_wall_force_early_N_per_m']:.1f} N/m over {args.fit_from:g}-"
               f"{args.fit_from + 5:g} s, {run['mean_wall_force_late_N_per_m']:.1f} N/m over the "

@@ -14,6 +14,10 @@ falling water level and as a summation density Σ_b m_b W_ab above the particle'
   1996), kg/m^3. Where the kernel support is full its time derivative is exactly the
   continuity rate Σ_b m_b v_ab · ∇_a W_ab (paper eq. 10): what changes ρ − Σ m W is only what
   the continuity equation does not contain (density diffusion, the Shepard filter, walls).
+- :func:`bed_row_fill`: how many particles sit in the bed row (less than one spacing above a
+  flat bed) per spacing of bed, 1 on the initial lattice. Under waves the bed row collects
+  particles from the row above (docs/refinement.md): one way the fluid packs closer at
+  constant Σ m/ρ.
 """
 from __future__ import annotations
 
@@ -23,7 +27,7 @@ from scipy.spatial import cKDTree
 from sphflume.probes.measure import mean_column_top
 from sphflume.sph.kernel import SUPPORT, kernel_values
 
-__all__ = ["flume_mean_level", "summation_density", "interior"]
+__all__ = ["flume_mean_level", "summation_density", "interior", "bed_row_fill"]
 
 
 def flume_mean_level(x, z, x_lo: float, x_hi: float, bin_width: float) -> float:
@@ -70,3 +74,17 @@ def interior(x, z, x_lo: float, x_hi: float, z_lo: float, z_hi: float) -> np.nda
     z = np.asarray(z, dtype=float)
     return np.flatnonzero(np.isfinite(x) & np.isfinite(z) & (x > x_lo) & (x < x_hi)
                           & (z > z_lo) & (z < z_hi))
+
+
+def bed_row_fill(x, z, x_lo: float, x_hi: float, bed_z: float, spacing: float) -> float:
+    """Particles with bed_z <= z < bed_z + ``spacing`` and x_lo <= x < x_hi, per ``spacing``
+    of bed: (count x spacing) / (x_hi - x_lo). On a lattice of that spacing whose bottom row
+    lies half a spacing above the bed it is 1 (to within one particle over the length);
+    inactive (NaN) particles are ignored."""
+    x = np.asarray(x, dtype=float)
+    z = np.asarray(z, dtype=float)
+    if not spacing > 0.0 or not x_hi > x_lo:
+        raise ValueError(f"need spacing > 0 and x_hi > x_lo, got spacing={spacing!r}, "
+                         f"x_lo={x_lo!r}, x_hi={x_hi!r}")
+    row = (x >= x_lo) & (x < x_hi) & (z >= bed_z) & (z < bed_z + spacing)
+    return float(np.count_nonzero(row)) * spacing / (x_hi - x_lo)
