@@ -28,7 +28,8 @@ Usage: python validation/level_drift.py [--dx 0.04] [--end-time 20] [--delta 0.1
                                         [--threads 1] [--jobs 2]
                                         [--out validation/out/level_drift] [--replot]
 Numerics default to config/fast.yaml's (Verlet, CFL 0.3, float32 pairs). Writes scene_*.yaml,
-forces_*.nc, snapshots, level.csv, summary.json and level_drift.png/pdf into --out.
+forces_*.nc, snapshots, level.csv, summary.json, level_drift.png/pdf and level_drift_bed.png/pdf
+(particles near the bed at the start and the end) into --out.
 """
 from __future__ import annotations
 
@@ -125,7 +126,7 @@ def summarise(frame: pd.DataFrame, fit_from: float) -> dict:
 
 
 def plot(frames: dict, dx: float, numerics: dict, out: Path) -> None:
-    fig, (ax1, ax2, ax3) = style.figure(1, 3, height=3.6)
+    fig, (ax1, ax2, ax3) = style.figure(1, 3, height=3.6, width=1.25 * style.WIDTH)
     deltas = sorted({delta for _, delta in frames}, reverse=True)
     colours = {delta: style.CYCLE[i % len(style.CYCLE)] for i, delta in enumerate(deltas)}
     for (form, delta), frame in frames.items():
@@ -137,17 +138,43 @@ def plot(frames: dict, dx: float, numerics: dict, out: Path) -> None:
         ax3.plot(frame.time_s, frame.bed_row_fill, **look)
     ax1.axhline(0.0, color=style.COLORS["grey"], lw=0.8)
     ax1.set(xlabel="t (s)", ylabel="flume-mean level change (mm)",
-            title="water level (highest particle per 2 dx column)")
+            title="level (top particle per 2 dx column)")
     ax2.axhline(0.0, color=style.COLORS["grey"], lw=0.8)
     ax2.set(xlabel="t (s)", ylabel="change of (Σ m W − ρ) / ρ0 (%)",
-            title="interior: packing the density does not see")
+            title="interior packing ρ does not see")
     ax3.axhline(1.0, color=style.COLORS["grey"], lw=0.8)
     ax3.set(xlabel="t (s)", ylabel="particles per dx of bed, z < dx",
-            title=f"bed row, {INTERIOR_X[0]}-{INTERIOR_X[1]} m (lattice: 1)")
+            title=f"bed row, x {INTERIOR_X[0]}-{INTERIOR_X[1]} m")
     ax1.legend()
     style.note(fig, f"Breakwater d = {DEPTH} m, H = {HEIGHT} m, T = {PERIOD} s, dx = {dx} m; "
                     f"numerics {numerics}; validation/level_drift.py")
     style.save(fig, out / "level_drift")
+
+
+def plot_bed(snapshots: dict, dx: float, out: Path) -> None:
+    """Particles near the bed (x 1-2 m, z < 4 dx) at t = 0 and at the last snapshot, one row
+    per run, coloured by pressure: the bed row filling up."""
+    keys = list(snapshots)
+    fig, axes = style.figure(len(keys) + 1, 1, height=1.3 * (len(keys) + 1), sharex=True,
+                             squeeze=False)
+    panels = [(keys[0], 0, "t = 0")] + [(k, -1, None) for k in keys]
+    for ax, (key, i, title) in zip(axes[:, 0], panels):
+        snaps = snapshots[key]
+        x, z, p = (snaps[v][i].values for v in ("x", "z", "p"))
+        near = (x > 1.0) & (x < 2.0) & (z < 4.0 * dx)
+        dots = ax.scatter(x[near], z[near], c=p[near], s=12, cmap="viridis", vmin=0.0,
+                          vmax=RHO0 * 9.81 * DEPTH)
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.axhline(dx, color=style.COLORS["grey"], lw=0.6, ls=":")
+        fill = bed_row_fill(x, z, *INTERIOR_X, 0.0, dx)
+        ax.set(ylim=(-0.2 * dx, 4.0 * dx), ylabel="z (m)",
+               title=title or f"{run_label(*key)}, t = {float(snaps.time[i]):.1f} s "
+                              f"(bed row {fill:.2f} per dx)")
+        ax.set_aspect("equal")
+    axes[-1, 0].set_xlabel("x (m)")
+    fig.colorbar(dots, ax=axes[:, 0], label="p (Pa)", shrink=0.8)
+    style.note(fig, f"dx = {dx} m; dotted: z = dx, the bed row's top; validation/level_drift.py")
+    style.save(fig, out / "level_drift_bed")
 
 
 def main(argv=None) -> int:
@@ -195,10 +222,11 @@ def main(argv=None) -> int:
     frames, summary = {}, {"dx_m": args.dx, "end_time_s": args.end_time, "numerics": numerics,
                            "physics": physics,
                            "fit_from_s": args.fit_from, "runs": {}}
-    rows = []
+    rows, bed = [], {}
     for key, (form, delta) in runs.items():
         snaps = xr.open_dataset(out / f"forces_{key}_snapshots.nc")
         frame = measure(snaps, args.dx, h)
+        bed[(form, delta)] = snaps[["x", "z", "p"]].isel(snapshot=[0, -1]).load()
         snaps.close()
         frames[(form, delta)] = frame
         run = summarise(frame, args.fit_from)
@@ -228,7 +256,8 @@ def main(argv=None) -> int:
     pd.concat(rows).to_csv(out / "level.csv", index=False, float_format="%.6g")
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     plot(frames, args.dx, numerics, out)
-    print(f"wrote {out}/level.csv, summary.json, level_drift.png/pdf")
+    plot_bed(bed, args.dx, out)
+    print(f"wrote {out}/level.csv, summary.json, level_drift.png/pdf, level_drift_bed.png/pdf")
     return 0
 
 
