@@ -97,3 +97,36 @@ def test_bed_row_fill_counts_the_bottom_row_per_spacing():
     assert bed_row_fill(x, z, 0.0, 2.0, 0.0, dx) == pytest.approx(1.0 + dx / 2.0)
     with pytest.raises(ValueError, match="spacing > 0"):
         bed_row_fill(x, z, 0.0, 2.0, 0.0, 0.0)
+
+
+@pytest.mark.slow
+def test_corner_aware_walls_keep_the_breakwater_level_under_waves(tmp_path):
+    # validation/level_drift.py's run at dx = 0.04 m (H = 0.08 m, 20 s, config/fast.yaml's
+    # numerics): the level falls 4.9 mm with wall_model consistent_corners and 18.4 mm with
+    # the default walls (noise of this measure: a few mm); the bed row stays near the
+    # lattice's (1.05 against 1.19). A corner term that stopped working would lose the level
+    import xarray as xr
+
+    from sphflume.flume.run import FlumeRun
+    from sphflume.scene import write_scene
+    from sphflume.scene.breakwater import composite_breakwater
+    from sphflume.validation.level import bed_row_fill
+
+    dx, end = 0.04, 19.5  # 15 periods: both snapshots at the same phase of the wave
+    scene = composite_breakwater(0.326, 0.08, 1.3, dx, end_time=end, warn=False,
+                                 physics={"wall_model": "consistent_corners"},
+                                 numerics={"integrator": "verlet", "cfl": 0.3,
+                                           "pair_precision": "float32"},
+                                 run={"snapshot_times": [0.0, end], "snapshot_windows": []})
+    path = write_scene(scene, tmp_path / "scene.yaml")
+    job = FlumeRun(path, tmp_path / "forces.nc", threads=1, progress=False)
+    job.settle()
+    job.run()
+    snaps = xr.open_dataset(tmp_path / "snapshots.nc")
+    x, z = snaps.x.values, snaps.z.values
+    change = flume_mean_level(x[1], z[1], 0.3, 4.3, 2 * dx) - flume_mean_level(
+        x[0], z[0], 0.3, 4.3, 2 * dx)
+    print(f"consistent_corners, dx {dx}: level {1000 * change:+.1f} mm in {end} s, bed row "
+          f"{bed_row_fill(x[1], z[1], 0.5, 3.4, 0.0, dx):.2f}")
+    assert change > -0.008
+    assert bed_row_fill(x[1], z[1], 0.5, 3.4, 0.0, dx) < 1.12
