@@ -2,10 +2,16 @@
 against the summation density it integrates (validation/level_drift.py, docs/scene.md)."""
 import numpy as np
 import pytest
+import xarray as xr
+import yaml
 
+from sphflume.flume.run import FlumeRun
+from sphflume.scene import write_scene
+from sphflume.scene.breakwater import composite_breakwater
 from sphflume.sph.kernel import kernel_values
 from sphflume.validation import tanks
-from sphflume.validation.level import flume_mean_level, interior, summation_density
+from sphflume.validation.level import (bed_row_fill, flume_mean_level, interior,
+                                       summation_density)
 
 
 def _lattice(dx=0.02, width=1.0, depth=0.3):
@@ -85,8 +91,6 @@ def test_continuity_density_tracks_the_summation_density_where_the_support_is_fu
 
 
 def test_bed_row_fill_counts_the_bottom_row_per_spacing():
-    from sphflume.validation.level import bed_row_fill
-
     dx = 0.04
     xs = np.arange(dx / 2, 2.0, dx)
     x = np.concatenate([xs, xs, [np.nan]])
@@ -100,23 +104,15 @@ def test_bed_row_fill_counts_the_bottom_row_per_spacing():
 
 
 @pytest.mark.slow
-def test_corner_aware_walls_keep_the_breakwater_level_under_waves(tmp_path):
+def test_corner_aware_walls_keep_the_breakwater_level_under_waves(tmp_path, root):
     # validation/level_drift.py's run at dx = 0.04 m (H = 0.08 m, 20 s, config/fast.yaml's
     # numerics): the level falls 4.9 mm with wall_model consistent_corners and 18.4 mm with
     # the default walls (noise of this measure: a few mm); the bed row stays near the
     # lattice's (1.05 against 1.19). A corner term that stopped working would lose the level
-    import xarray as xr
-
-    from sphflume.flume.run import FlumeRun
-    from sphflume.scene import write_scene
-    from sphflume.scene.breakwater import composite_breakwater
-    from sphflume.validation.level import bed_row_fill
-
+    fast = yaml.safe_load((root / "config" / "fast.yaml").read_text())["resolution"]
     dx, end = 0.04, 19.5  # 15 periods: both snapshots at the same phase of the wave
     scene = composite_breakwater(0.326, 0.08, 1.3, dx, end_time=end, warn=False,
-                                 physics={"wall_model": "consistent_corners"},
-                                 numerics={"integrator": "verlet", "cfl": 0.3,
-                                           "pair_precision": "float32"},
+                                 physics={"wall_model": "consistent_corners"}, numerics=fast,
                                  run={"snapshot_times": [0.0, end], "snapshot_windows": []})
     path = write_scene(scene, tmp_path / "scene.yaml")
     job = FlumeRun(path, tmp_path / "forces.nc", threads=1, progress=False)
@@ -126,7 +122,8 @@ def test_corner_aware_walls_keep_the_breakwater_level_under_waves(tmp_path):
     x, z = snaps.x.values, snaps.z.values
     change = flume_mean_level(x[1], z[1], 0.3, 4.3, 2 * dx) - flume_mean_level(
         x[0], z[0], 0.3, 4.3, 2 * dx)
+    fill = bed_row_fill(x[1], z[1], 0.5, 3.4, 0.0, dx)
     print(f"consistent_corners, dx {dx}: level {1000 * change:+.1f} mm in {end} s, bed row "
-          f"{bed_row_fill(x[1], z[1], 0.5, 3.4, 0.0, dx):.2f}")
+          f"{fill:.2f}")
     assert change > -0.008
-    assert bed_row_fill(x[1], z[1], 0.5, 3.4, 0.0, dx) < 1.12
+    assert fill < 1.12

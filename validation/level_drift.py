@@ -41,6 +41,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import xarray as xr
+import yaml
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
@@ -52,7 +53,9 @@ from sphflume.validation.waves import key_values, run_flume
 DEPTH, HEIGHT, PERIOD = 0.326, 0.08, 1.3
 LEVEL_X = (0.3, 4.3)          # columns for the flume-mean level (paddle face to the berm's end)
 INTERIOR_X = (0.5, 3.4)       # before the mound's toe (3.62 m)
-FAST_NUMERICS = {"integrator": "verlet", "cfl": 0.3, "pair_precision": "float32"}
+#: config/fast.yaml's numerics (Verlet, CFL 0.3, float32 pairs), read from the file itself
+FAST_NUMERICS = yaml.safe_load(
+    (Path(__file__).resolve().parents[1] / "config" / "fast.yaml").read_text())["resolution"]
 RHO0 = 1000.0
 
 
@@ -151,9 +154,10 @@ def plot(frames: dict, dx: float, numerics: dict, out: Path) -> None:
     style.save(fig, out / "level_drift")
 
 
-def plot_bed(snapshots: dict, dx: float, out: Path) -> None:
+def plot_bed(snapshots: dict, frames: dict, dx: float, out: Path) -> None:
     """Particles near the bed (x 1-2 m, z < 4 dx) at t = 0 and at the last snapshot, one row
-    per run, coloured by pressure: the bed row filling up."""
+    per run, coloured by pressure, with the run's final bed-row fill from ``frames``: the bed
+    row filling up."""
     keys = list(snapshots)
     fig, axes = style.figure(len(keys) + 1, 1, height=1.3 * (len(keys) + 1), sharex=True,
                              squeeze=False)
@@ -166,10 +170,9 @@ def plot_bed(snapshots: dict, dx: float, out: Path) -> None:
                           vmax=RHO0 * 9.81 * DEPTH)
         ax.axhline(0.0, color="k", lw=0.8)
         ax.axhline(dx, color=style.COLORS["grey"], lw=0.6, ls=":")
-        fill = bed_row_fill(x, z, *INTERIOR_X, 0.0, dx)
         ax.set(ylim=(-0.2 * dx, 4.0 * dx), ylabel="z (m)",
                title=title or f"{run_label(*key)}, t = {float(snaps.time[i]):.1f} s "
-                              f"(bed row {fill:.2f} per dx)")
+                              f"(bed row {frames[key].bed_row_fill.iloc[-1]:.2f} per dx)")
         ax.set_aspect("equal")
     axes[-1, 0].set_xlabel("x (m)")
     fig.colorbar(dots, ax=axes[:, 0], label="p (Pa)", shrink=0.8)
@@ -256,7 +259,7 @@ def main(argv=None) -> int:
     pd.concat(rows).to_csv(out / "level.csv", index=False, float_format="%.6g")
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     plot(frames, args.dx, numerics, out)
-    plot_bed(bed, args.dx, out)
+    plot_bed(bed, frames, args.dx, out)
     print(f"wrote {out}/level.csv, summary.json, level_drift.png/pdf, level_drift_bed.png/pdf")
     return 0
 
