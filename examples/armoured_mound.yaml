@@ -25,7 +25,7 @@ physics:
   artificial_alpha: 0.02
   density_diffusion: 0.1
   kernel_correction: true
-  wall_model: consistent
+  wall_model: consistent_corners
   settle_time: 0.5
 domain:
   x_min: -0.32899989428070886

@@ -299,7 +299,7 @@ STILL_WATER_XFAIL = (
     "particles just beside the corner; the flow this pumps never settles. With 'monaghan_kos' "
     "walls the water stays still but the 2h repulsive layer carries part of the load that "
     "the pressure should (buoyancy -22 %, the bed block -13 %; the left tank wall -12 %); "
-    "wall_model 'consistent_corners' (the corner-aware ghost terms) passes")
+    "wall_model 'consistent_corners' (the corner-aware ghost terms, the default) passes")
 
 
 @pytest.mark.parametrize("wall_model", [

@@ -27,20 +27,25 @@ def _scene(tmp_path, name, end_time, height=0.12, numerics=None, **run):
 @pytest.fixture(scope="module")
 def still_run(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("still")
-    path = _scene(tmp, "still", end_time=1.0, height=1e-6)
+    path = _scene(tmp, "still", end_time=2.0, height=1e-6)
     out = tmp / "forces.nc"
     assert main(["run", str(path), "-o", str(out), "--quiet"]) == 0
     return xr.open_dataset(out, decode_timedelta=False)
 
 
 def test_still_water_wall_force_is_hydrostatic(still_run):
-    # measured at dx = 0.02 m (7 particles over the berm), 2 s run: +3.2 % over 0.3-1 s and
-    # +1.1 % over 1-2 s. It was -14 % and -18 % with the kernel gradient correction applied at
-    # the free surface too (the pressure field's zero dx/2 below the water; the same at
-    # dx = 0.01 m) and plain Shepard probes; the correction blended out at the surface alone
-    # gives +6.2 / +3.8 % (plain probes read high near the surface), with the probes'
-    # pressure carried hydrostatically +1.6 / -0.1 %, and not below 0 above the surface
-    # +3.2 / +1.1 %. Without the correction anywhere: +13 / +12 % (plain), +10 / +9 % (carried).
+    # dx = 0.02 m (7 particles over the berm), the mean over 0.3-2 s. The still flume rings
+    # with a seiche of a few mm after the settle (the lattice's last relaxation; period about
+    # 2 L / sqrt(g d) = 4.9 s), so a shorter window measures the seiche, not the walls. Measured
+    # (0.2 s windows, 4 s runs): the corner-aware walls (default) swing +6.5 ... -4.9 % with the
+    # seiche, +5.9 % over 0.3-1 s, +2.9 % over 0.3-2 s and -0.1 % over 0.3-4 s, the wall
+    # gauge's mean following the force (+6.0 mm over 0.3-1 s); the straight-wall ghost terms
+    # ('consistent') +0.3 / -1.6 / -6.1 % and -13.6 % over 3.2-3.4 s: their berm edge (a convex
+    # corner) pushes the water off the berm (-27 Pa below hydrostatics there after the
+    # settle). History of the 0.3-1 s mean: -14 % with the kernel gradient correction applied
+    # at the free surface too and plain Shepard probes; blended out at the surface +6.2 %,
+    # probes' pressure carried hydrostatically +1.6 %, not below 0 above the surface +3.2 %;
+    # without the correction anywhere +13 % (plain), +10 % (carried).
     ds = still_run
     t = ds.time.values
     force = ds.wall_force.isel(panel=0).values[t > 0.3]
@@ -51,11 +56,12 @@ def test_still_water_wall_force_is_hydrostatic(still_run):
 
 def test_still_water_gauges_do_not_move(still_run):
     # with the lattice nodes near the mound pushed out to the wall clearance instead of dropped
-    # the standard deviations are 0.6-1.7 mm over 0.3-1 s (dropped: 1.2-3.5 mm, the surface
-    # over the mound 2-5 mm low after settling and then sloshing); over 1-2 s up to 2.9 mm
+    # the standard deviations are 0.4-1.1 mm over 0.3-1 s (dropped: 1.2-3.5 mm, the surface
+    # over the mound 2-5 mm low after settling and then sloshing); over 0.3-2 s up to 2.6 mm,
+    # the seiche (above), so this target is for the first second
     ds = still_run
     t = ds.time.values
-    eta = ds.gauge_elevation.values[:, t > 0.3]
+    eta = ds.gauge_elevation.values[:, (t > 0.3) & (t <= 1.0)]
     # motion about each gauge's mean level; the mean itself is within dx of still water (the
     # gauge 2 dx in front of the wall reads +12 mm: truncated kernel next to the wall)
     assert np.all(np.abs(eta.mean(axis=1)) < 0.02)

@@ -153,7 +153,7 @@ FREE_VALUES = {  # fields whose every schema-valid value is also consistent with
     ("physics", "density_diffusion"): st.floats(0, 1),
     ("physics", "particle_shifting"): st.floats(0, 1),
     ("physics", "kernel_correction"): st.booleans(),
-    ("physics", "wall_model"): st.sampled_from(["consistent", "monaghan_kos"]),
+    ("physics", "wall_model"): st.sampled_from(["consistent_corners", "consistent", "monaghan_kos"]),
     ("physics", "settle_time"): st.floats(0, 5),
     ("numerics", "cfl"): st.floats(1e-3, 1),
     ("numerics", "integrator"): st.sampled_from(["predictor_corrector", "verlet"]),

@@ -104,15 +104,16 @@ def test_bed_row_fill_counts_the_bottom_row_per_spacing():
 
 
 @pytest.mark.slow
-def test_corner_aware_walls_keep_the_breakwater_level_under_waves(tmp_path, root):
+def test_default_walls_keep_the_breakwater_level_under_waves(tmp_path, root):
     # validation/level_drift.py's run at dx = 0.04 m (H = 0.08 m, 20 s, config/fast.yaml's
-    # numerics): the level falls 4.9 mm with wall_model consistent_corners and 18.4 mm with
-    # the default walls (noise of this measure: a few mm); the bed row stays near the
-    # lattice's (1.05 against 1.19). A corner term that stopped working would lose the level
+    # numerics): the level falls 4.9 mm with the default corner-aware walls and 18.4 mm with
+    # wall_model 'consistent' (straight ghost half-planes at the berm edge; noise of this
+    # measure: a few mm); the bed row stays near the lattice's (1.05 against 1.19). A corner
+    # term that stopped working would lose the level
     fast = yaml.safe_load((root / "config" / "fast.yaml").read_text())["resolution"]
     dx, end = 0.04, 19.5  # 15 periods: both snapshots at the same phase of the wave
     scene = composite_breakwater(0.326, 0.08, 1.3, dx, end_time=end, warn=False,
-                                 physics={"wall_model": "consistent_corners"}, numerics=fast,
+                                 numerics=fast,
                                  run={"snapshot_times": [0.0, end], "snapshot_windows": []})
     path = write_scene(scene, tmp_path / "scene.yaml")
     job = FlumeRun(path, tmp_path / "forces.nc", threads=1, progress=False)
@@ -123,7 +124,7 @@ def test_corner_aware_walls_keep_the_breakwater_level_under_waves(tmp_path, root
     change = flume_mean_level(x[1], z[1], 0.3, 4.3, 2 * dx) - flume_mean_level(
         x[0], z[0], 0.3, 4.3, 2 * dx)
     fill = bed_row_fill(x[1], z[1], 0.5, 3.4, 0.0, dx)
-    print(f"consistent_corners, dx {dx}: level {1000 * change:+.1f} mm in {end} s, bed row "
-          f"{fill:.2f}")
+    print(f"{scene.physics.wall_model}, dx {dx}: level {1000 * change:+.1f} mm in {end} s, "
+          f"bed row {fill:.2f}")
     assert change > -0.008
     assert fill < 1.12

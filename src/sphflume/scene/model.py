@@ -82,7 +82,7 @@ class Physics:
     particle_shifting: float = 0.0
     kernel_correction: bool = True
     kernel_correction_at_surface: bool = False
-    wall_model: str = "consistent"
+    wall_model: str = "consistent_corners"
     settle_time: float = 0.5
 
 

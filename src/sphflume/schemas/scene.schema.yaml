@@ -85,8 +85,8 @@ properties:
       wall_model:
         type: string
         enum: [consistent, consistent_corners, monaghan_kos]
-        default: consistent
-        description: "consistent: repulsive barrier within dx/2 plus ghost wall terms; consistent_corners: the same with corner-aware ghost terms at convex corners (blocks, berm edge); monaghan_kos: the classic 2h repulsive force only (SPHysics, the paper)"
+        default: consistent_corners
+        description: "consistent_corners: repulsive barrier within dx/2 plus ghost wall terms, corner-aware at convex corners (blocks, berm edge); consistent: the same with straight-wall ghost terms everywhere (the default until 2026-12-20); monaghan_kos: the classic 2h repulsive force only (SPHysics, the paper)"
       settle_time: {type: number, minimum: 0, default: 0.5, description: damped relaxation of the initial lattice before t = 0, s}
   domain:
     description: particles leaving this box are removed and counted (null = derived, see docs)
