@@ -290,8 +290,9 @@ def test_recorder_state_keeps_blocks():
 
 # --- still water in a tank, simulated ------------------------------------------------------------
 STILL_WATER_XFAIL = (
-    "measured at dx = 0.025 m, 1 s after a 0.5 s settle (means over t > 0.2 s): with the "
-    "default 'consistent' walls the still water does not stay still round a block (speeds "
+    "measured at dx = 0.025 m, 1 s after a 0.5 s settle (means over t > 0.2 s): with "
+    "'consistent' walls (straight ghost half-planes; the default until 2026-12-20) the still "
+    "water does not stay still round a block (speeds "
     "up to 0.5-0.9 m/s; buoyancy -61 %, the bed block's load -32 %): at a 90-degree convex "
     "corner under water the particles diagonal to it miss the block's quadrant of their kernel "
     "and no wall term replaces it (the corner fan has no ghost weight), they are drawn into "
