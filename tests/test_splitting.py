@@ -282,6 +282,8 @@ def _tank_doc(**refinement):
     ({"split_time": 0.5, "factor": 2}, "refinement", "factor"),
     ({"split_time": 0.5, "max_cfl": 0.0}, "refinement.max_cfl", "> 0"),
     ({"split_time": 0.5, "max_cfl": 1.5}, "refinement.max_cfl", "<= 1"),
+    ({"split_time": 0.5, "relax_time": -0.01}, "refinement.relax_time", ">= 0"),
+    ({"split_time": 0.5, "relax_time": 2.0}, "refinement.relax_time", "<= 1"),
 ])
 def test_bad_refinement_fields_are_named(refinement, field, allowed):
     with pytest.raises(SceneError) as info:
@@ -296,6 +298,10 @@ def test_refinement_round_trips_and_sets_the_measurement_spacing():
     assert scene.measurement_dx == 0.02
     again = scene_from_dict(scene_to_dict(scene), warn=False)
     assert again == scene
+    relaxed = scene_from_dict(_tank_doc(split_time=0.5, relax_time=0.03), warn=False)
+    assert relaxed.refinement.relax_time == 0.03
+    assert scene_from_dict(scene_to_dict(relaxed), warn=False) == relaxed
+    assert "relax_time" not in dump_scene(scene)  # off: the scene dumps as before
     # a scene without refinement dumps as before (no refinement key) and pays nothing
     plain = still_tank(1.0, 0.3, 0.04, end_time=1.0, warn=False)
     assert plain.refinement is None and "refinement" not in dump_scene(plain)
@@ -329,3 +335,51 @@ def test_cli_breakwater_with_a_split(tmp_path):
     assert panel.offset == 0.02 and panel.spacing <= 0.02
     assert main(["scene", "breakwater", "--d", "0.326", "--H", "0.12", "--dx", "0.04",
                  "--end-time", "3", "--split-time", "3", "-o", str(out)]) == 2
+
+
+# ------------------------------------------------- relaxation at frozen density after the split
+def test_relaxation_at_frozen_density_moves_only_positions_and_calms_the_daughters(tmp_path):
+    # a still tank whose coarse lattice is shaken by +-0.15 dx (a disordered coarse fluid, as
+    # under waves), split twice from the same state: in place, and relaxed for 0.03 s at
+    # frozen density. Measured: the daughters' median acceleration 16.6 m/s^2 in place and
+    # 4.2 m/s^2 relaxed (moves: median 2.1 mm, largest 14.8 mm; the breakwater under waves:
+    # 14.7 in place, 0.81 in a fine run); mass, density and velocity of every particle, and so
+    # momentum and sum m/rho, unchanged
+    from sphflume.flume.refine import split_solver
+
+    def fine_of(relax):
+        scene = still_tank(0.6, 0.3, 0.04, end_time=1.0, warn=False,
+                           physics={"settle_time": 0},
+                           refinement={"split_time": 0.5, "relax_time": relax})
+        job = FlumeRun(write_scene(scene, tmp_path / f"tank_{relax}.yaml"),
+                       tmp_path / f"out_{relax}" / "forces.nc", threads=1, progress=False)
+        s = job.solver
+        rng = np.random.default_rng(7)
+        n = s.n
+        s.x[:n] += rng.uniform(-0.15, 0.15, n) * 0.04
+        s.z[:n] += rng.uniform(-0.15, 0.15, n) * 0.04
+        s.u[:n] = rng.normal(0, 0.01, n)
+        s.w[:n] = rng.normal(0, 0.01, n)
+        s._sort()
+        s._rates()
+        return split_solver(scene, s, {})
+
+    def by_id(solver, name):
+        n = solver.n
+        out = np.empty(n)
+        out[solver.particle_id[:n]] = getattr(solver, name)[:n]
+        return out
+
+    (plain, info0), (relaxed, info1) = fine_of(0.0), fine_of(0.03)
+    assert info0["relaxed_max_move"] == 0.0 and 0.0 < info1["relaxed_max_move"] < 0.02
+    for name in ("mass", "rho", "u", "w"):
+        assert np.array_equal(by_id(plain, name), by_id(relaxed, name)), name
+    assert relaxed.time == plain.time and relaxed.step_count == plain.step_count
+    moved = np.hypot(by_id(relaxed, "x") - by_id(plain, "x"),
+                     by_id(relaxed, "z") - by_id(plain, "z"))
+    assert moved.max() > 0.0
+    acc = {k: float(np.median(np.hypot(s.ax[:s.n], s.az[:s.n])))
+           for k, s in (("plain", plain), ("relaxed", relaxed))}
+    print(f"daughters' median acceleration: in place {acc['plain']:.2f} m/s^2, relaxed "
+          f"{acc['relaxed']:.2f} m/s^2; largest move {1000 * info1['relaxed_max_move']:.1f} mm")
+    assert acc["relaxed"] < 0.35 * acc["plain"]

@@ -127,12 +127,15 @@ def split_solver(scene, solver: Solver, motions, paddle_displacement: float = 0.
     clipped = int(np.count_nonzero((cx != fluid["x"]) | (cz != fluid["z"])))
     fluid["x"], fluid["z"] = cx, cz
     fine = fine_solver(scene, solver.params, fluid, motions, solver.threads, solver.time)
+    relax = scene.refinement.relax_time
+    relaxed = fine.relax_at_frozen_density(relax, relax / 3.0) if relax > 0 else 0.0
     fine.step_count = solver.step_count
     fine.stats = solver.stats
     seconds = _time.perf_counter() - t0
     fine.stats.compute_seconds += seconds
     info = {"mother": ids[family], "daughter": np.tile(np.arange(k), ids.size),
             "dropped": int(n - ids.size), "pushed": pushed, "clipped": clipped,
+            "relaxed_max_move": relaxed,
             "seconds": seconds}
     return fine, info
 

@@ -402,7 +402,10 @@ class FlumeRun:
                      f"{fine.time:.6g} s: dx {info['dx_coarse']:g} -> {info['dx_fine']:.6g} m, "
                      f"{fine.n} fluid and {fine.walls.size} wall particles"
                      + (f", {info['pushed']} families moved off a wall" if info["pushed"] else "")
-                     + (f", {info['dropped']} escaped particles dropped" if info["dropped"] else ""))
+                     + (f", {info['dropped']} escaped particles dropped" if info["dropped"] else "")
+                     + (f", relaxed {self.refinement.relax_time:g} s at frozen density (largest "
+                        f"move {1000 * info['relaxed_max_move']:.1f} mm)"
+                        if self.refinement.relax_time > 0 else ""))
         return fine
 
     def _restore_fine(self, arrays, info):
@@ -477,6 +480,7 @@ class FlumeRun:
                "refinement_dx_coarse_m": self.scene.numerics.dx,
                "refinement_dx_fine_m": ref.fine_dx(self.scene.numerics.dx),
                "refinement_cfl_fine": ref.fine_cfl(self.scene.numerics.cfl),
+               "refinement_relax_time_s": ref.relax_time,
                "refinement_done": self.refined}
         if self.refined:
             out.update(refinement_time_s=info["time"], refinement_step=info["step"],
@@ -484,7 +488,8 @@ class FlumeRun:
                        refinement_n_fluid_fine=info["n_fine"],
                        refinement_families_moved_off_walls=info["pushed"],
                        refinement_escaped_dropped=info["dropped"],
-                       refinement_paddle_datum_shift_m=info.get("paddle_datum_shift", 0.0))
+                       refinement_paddle_datum_shift_m=info.get("paddle_datum_shift", 0.0),
+                       refinement_relax_max_move_m=info.get("relaxed_max_move", 0.0))
         return out
 
     @property

@@ -1059,7 +1059,8 @@ def _resolve_refinement(raw, raw_run, errors) -> Refinement | None:
         return None
     refinement = Refinement(split_time=float(raw["split_time"]),
                             daughters=int(raw.get("daughters", 4)),  # 4.0 is an integer
-                            max_cfl=float(raw.get("max_cfl", Refinement.max_cfl)))
+                            max_cfl=float(raw.get("max_cfl", Refinement.max_cfl)),
+                            relax_time=float(raw.get("relax_time", Refinement.relax_time)))
     end_time = float(raw_run["end_time"])
     if not refinement.split_time < end_time:
         errors.append(f"refinement.split_time: {refinement.split_time:g} s is not before "
@@ -1172,6 +1173,8 @@ def scene_to_dict(scene: Scene) -> dict:
         out["refinement"] = {"split_time": scene.refinement.split_time,
                              "daughters": scene.refinement.daughters,
                              "max_cfl": scene.refinement.max_cfl}
+        if scene.refinement.relax_time > 0:  # written only when on: old scenes dump as before
+            out["refinement"]["relax_time"] = scene.refinement.relax_time
     r = scene.run
     out["run"] = {
         "end_time": r.end_time, "force_rate": r.force_rate, "probe_rate": r.probe_rate,

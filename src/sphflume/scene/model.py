@@ -502,6 +502,11 @@ class Refinement:
     #: (the split state lost particles to the density limits at CFL 0.3 with Verlet, in the
     #: breakwater under waves; at 0.2 it did not; docs/refinement.md)
     max_cfl: float = 0.2
+    #: seconds of damped relaxation of the daughters at frozen density right after the split
+    #: (0 = off; Solver.relax_at_frozen_density): the daughters of a disordered coarse fluid
+    #: are out of equilibrium at the fine scale, and without it their first rearrangement
+    #: costs density and the water level (docs/refinement.md)
+    relax_time: float = 0.0
 
     def fine_cfl(self, cfl: float) -> float:
         """CFL number of the fine phase for a run at ``cfl``: min(cfl, max_cfl)."""

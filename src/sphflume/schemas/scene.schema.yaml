@@ -162,6 +162,12 @@ properties:
         maximum: 1
         default: 0.2
         description: "largest CFL number of the fine phase (it runs at min(numerics.cfl, max_cfl)): the split state is not stable at the 0.3 of config/fast.yaml (docs/refinement.md)"
+      relax_time:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.0
+        description: "damped relaxation of the daughters at frozen density right after the split, s (0 = off; velocities restored after it; damping time relax_time / 3): keeps the level that the daughters' first rearrangement otherwise loses (docs/refinement.md)"
   run:
     type: object
     additionalProperties: false

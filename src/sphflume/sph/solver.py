@@ -243,6 +243,7 @@ class Solver:
         self._sorted_rows = len(self.FLUID_FIELDS) - (0 if self._verlet else 3)
         #: the next Verlet step is an Euler step (no n-1 state yet, or one it does not know)
         self.verlet_restart = True
+        self._frozen_density = False  # relax_at_frozen_density only
         self.dt_previous = 0.0  # Verlet: the last step taken (s), for dt_{n-1} + dt_n
         if params.particle_shifting < 0.0:
             raise ValueError(f"particle_shifting must be >= 0, got {params.particle_shifting!r}")
@@ -433,6 +434,8 @@ class Solver:
             self._end_table, prm.kernel_correction, self._surface_ref, self.ax, self.az,
             self.pax, self.paz, self.m_xx, self.m_xz, self.m_zz, self.gamma_x, self.gamma_z,
             self.drho_dt, self._near_wall)
+        if self._frozen_density:  # relax_at_frozen_density: positions move, densities do not
+            self.drho_dt[:n] = 0.0
         if prm.sps:
             delta2 = prm.dx * prm.dx
             equations.sps_stress(n, self.rho, self.dudx, self.dudz, self.dwdx, self.dwdz,
@@ -467,7 +470,8 @@ class Solver:
         self._sort()
         self._sort_walls()
         shepard_now = (prm.shepard_every > 0 and self.step_count > 0
-                       and self.step_count % prm.shepard_every == 0)
+                       and self.step_count % prm.shepard_every == 0
+                       and not self._frozen_density)
         if shepard_now:
             x_lo, x_hi, z_lo, z_hi = prm.shepard_region
             equations.shepard_density(self.n_active, self.x, self.z, self.rho, self.mass,
@@ -577,6 +581,40 @@ class Solver:
                 {"time": self.time, "step": self.step_count,
                  "particles": self.particle_id[idx].tolist(),
                  "x": self._y0["x"][idx].tolist(), "z": self._y0["z"][idx].tolist()})
+
+    def relax_at_frozen_density(self, duration: float, damping_time: float):
+        """Let the particles rearrange at fixed densities, then give them back their velocities.
+
+        :meth:`settle` for ``duration`` seconds of pseudo-time (velocities damped with
+        ``damping_time``, walls at rest, the clock reset after it) with every density rate set
+        to 0 and no Shepard filter, so each particle keeps its mass, density and, afterwards,
+        its velocity: mass, momentum and sum m/rho are exactly those before. Only positions
+        change. The pressure term moves a disordered arrangement towards one consistent with
+        its densities; with the density free, that first rearrangement changes the densities
+        instead (the kernel sum falls as the particles spread, the continuity density with it)
+        and the fluid then compacts under its own weight (after a particle split:
+        docs/refinement.md). Returns the largest displacement (m).
+        """
+        n = self.n
+        ids = self.particle_id[:n].copy()
+        saved = np.empty((2, n))
+        saved[0, ids] = self.u[:n]
+        saved[1, ids] = self.w[:n]
+        x0 = np.empty((2, n))
+        x0[0, ids] = self.x[:n]
+        x0[1, ids] = self.z[:n]
+        self._frozen_density = True
+        try:
+            self.settle(duration, damping_time=damping_time)
+        finally:
+            self._frozen_density = False
+        pid = self.particle_id[:n]
+        self.u[:n] = saved[0, pid]
+        self.w[:n] = saved[1, pid]
+        self.verlet_restart = True
+        self._rates()
+        self.dt = self._next_dt()
+        return float(np.max(np.hypot(self.x[:n] - x0[0, pid], self.z[:n] - x0[1, pid])))
 
     def settle(self, duration: float, damping_time: float = 0.02):
         """Relax the initial lattice towards equilibrium before a run.
