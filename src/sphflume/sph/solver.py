@@ -596,25 +596,19 @@ class Solver:
         docs/refinement.md). Returns the largest displacement (m).
         """
         n = self.n
-        ids = self.particle_id[:n].copy()
-        saved = np.empty((2, n))
-        saved[0, ids] = self.u[:n]
-        saved[1, ids] = self.w[:n]
-        x0 = np.empty((2, n))
-        x0[0, ids] = self.x[:n]
-        x0[1, ids] = self.z[:n]
+        before = np.empty((4, n))  # u, w, x, z by particle id (the sort permutes the arrays)
+        before[:, self.particle_id[:n]] = (self.u[:n], self.w[:n], self.x[:n], self.z[:n])
         self._frozen_density = True
         try:
             self.settle(duration, damping_time=damping_time)
         finally:
             self._frozen_density = False
-        pid = self.particle_id[:n]
-        self.u[:n] = saved[0, pid]
-        self.w[:n] = saved[1, pid]
-        self.verlet_restart = True
-        self._rates()
+        u, w, x, z = before[:, self.particle_id[:n]]
+        self.u[:n] = u
+        self.w[:n] = w
+        self._rates()  # settle's last rates had the velocities at 0
         self.dt = self._next_dt()
-        return float(np.max(np.hypot(self.x[:n] - x0[0, pid], self.z[:n] - x0[1, pid])))
+        return float(np.max(np.hypot(self.x[:n] - x, self.z[:n] - z)))
 
     def settle(self, duration: float, damping_time: float = 0.02):
         """Relax the initial lattice towards equilibrium before a run.
