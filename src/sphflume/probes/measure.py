@@ -1,10 +1,12 @@
 """Gauges, pressure probes and force panels, evaluated on the solver's current particle field.
 
 - Free-surface gauge at x: the kernel volume fraction phi(z) = sum_b V_b W(x - x_b, z - z_b)
-  is sampled on a vertical line every dx/4 from the lowest wall point up to the domain top; the
+  is sampled on a vertical line every dx/4 from the domain's bottom up to its top; the
   surface is the highest crossing of phi = 0.5 (linear interpolation between samples), the
   level where a flat, half-supported kernel sees half its volume filled. Elevation = surface -
-  still-water level. A column with no water reads the bottom of the line.
+  still-water level. A column with no water reads the bottom of the line. The line is
+  scanned from the top down (:func:`gauge_surfaces`), so only the samples above the surface
+  and one below it are evaluated.
 - Pressure probe: the particles' pressures carried hydrostatically to the height of the wall
   point behind the probe (a force panel's probe, ``offset`` along the wall normal) or of the
   probe itself (a free probe), Shepard-averaged with the kernel centred on the probe
@@ -30,12 +32,16 @@
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
 from sphflume.sph import eos
 from sphflume.sph.interpolation import shepard_interpolate
-from sphflume.sph.solver import Solver, interpolate
+from sphflume.sph.kernel import kernel_value
+from sphflume.sph.neighbours import row_span
+from sphflume.sph.solver import Solver
 
 #: kernel volume fraction that defines the free surface
 FREE_SURFACE_FRACTION = 0.5
@@ -56,9 +62,6 @@ class Probes:
         self.gauge_z = np.arange(z_lo, z_hi, dx / 4.0)
         self.gauge_x = scene.gauge_x()
         self.n_gauges = self.gauge_x.size
-        nz = self.gauge_z.size
-        self._gauge_px = np.repeat(self.gauge_x, nz)
-        self._gauge_pz = np.tile(self.gauge_z, self.n_gauges)
         # pressure probes: free probes then each panel's probes
         px, pz = scene.probe_points()
         names = [p.name for p in scene.probes]
@@ -117,16 +120,16 @@ class Probes:
     def gauge_elevation(self, solver: Solver, x=None) -> np.ndarray:
         """Free-surface elevation above still water (m) at the gauges (or at the given x)."""
         if x is None:
-            px, pz, ng = self._gauge_px, self._gauge_pz, self.n_gauges
+            gx = self.gauge_x
         else:
-            x = np.atleast_1d(np.asarray(x, dtype=float))
-            ng = x.size
-            px = np.repeat(x, self.gauge_z.size)
-            pz = np.tile(self.gauge_z, ng)
-        if ng == 0:
-            return np.zeros(0)
-        _, fraction = interpolate(solver, px, pz, field="rho")
-        return surface_from_fraction(fraction.reshape(ng, -1), self.gauge_z) - self.water_level
+            gx = np.ascontiguousarray(np.atleast_1d(x), dtype=np.float64)
+        surface = np.empty(gx.size)
+        if gx.size:
+            g = solver.grid
+            gauge_surfaces(gx, self.gauge_z, FREE_SURFACE_FRACTION, solver.x, solver.z,
+                           solver.rho, solver.mass, solver.cell_start, g.x_min, g.z_min,
+                           g.size, g.nx, g.nz, solver.params.smoothing_length, surface)
+        return surface - self.water_level
 
     def pressures(self, solver: Solver):
         """(pressure Pa, dry flag int8) at every probe (free probes, then panel probes)."""
@@ -184,22 +187,52 @@ def carried_pressure(solver: Solver, px, pz, z_face) -> tuple[np.ndarray, np.nda
     return np.where(dry, 0.0, p), dry
 
 
-def surface_from_fraction(fraction: np.ndarray, z: np.ndarray) -> np.ndarray:
-    """Highest z where the volume fraction crosses FREE_SURFACE_FRACTION downwards, per row."""
-    wet = fraction >= FREE_SURFACE_FRACTION
-    out = np.full(fraction.shape[0], z[0])
-    for g in range(fraction.shape[0]):
-        idx = np.flatnonzero(wet[g])
-        if idx.size == 0:
-            continue
-        k = idx[-1]
-        if k + 1 >= z.size:
-            out[g] = z[-1]
-            continue
-        f0, f1 = fraction[g, k], fraction[g, k + 1]
-        s = (f0 - FREE_SURFACE_FRACTION) / (f0 - f1) if f0 != f1 else 0.0
-        out[g] = z[k] + s * (z[k + 1] - z[k])
-    return out
+@njit(cache=True)
+def volume_fraction_at(xk, zk, x, z, rho, mass, cell_start, x_min, z_min, cell_size, nx, nz, h):
+    """Kernel volume fraction sum_b V_b W(r_k - r_b), V_b = m_b / rho_b, at one point (the
+    denominator of shepard_interpolate, summed in the same order: the same number)."""
+    support2 = 4.0 * h * h
+    inv_cell = 1.0 / cell_size
+    cx = int(math.floor((xk - x_min) * inv_cell))
+    cz = int(math.floor((zk - z_min) * inv_cell))
+    den = 0.0
+    if cx >= 0 and cz >= 0 and cx < nx and cz < nz:
+        for jz in range(max(cz - 1, 0), min(cz + 2, nz)):
+            start, end = row_span(cell_start, jz * nx, cx, nx)
+            for b in range(start, end):
+                rx = xk - x[b]
+                rz = zk - z[b]
+                r2 = rx * rx + rz * rz
+                if r2 >= support2:
+                    continue
+                den += mass[b] / rho[b] * kernel_value(math.sqrt(r2), h)
+    return den
+
+
+@njit(cache=True)
+def gauge_surfaces(gauge_x, line_z, threshold, x, z, rho, mass, cell_start, x_min, z_min,
+                   cell_size, nx, nz, h, out):
+    """Surface height (m) on the vertical line of each gauge x: the highest downward crossing
+    of the volume fraction phi(z) = threshold between the samples ``line_z`` (ascending),
+    linear between the two samples around it; line_z[-1] if the top sample is wet, line_z[0]
+    if none is. The line is scanned from the top down and stops at the first wet sample, so a
+    gauge costs the dry samples above the surface and one wet one, not the whole column."""
+    n_z = line_z.size
+    for g in range(gauge_x.size):
+        xg = gauge_x[g]
+        out[g] = line_z[0]
+        f_above = 0.0
+        for k in range(n_z - 1, -1, -1):
+            f = volume_fraction_at(xg, line_z[k], x, z, rho, mass, cell_start, x_min, z_min,
+                                   cell_size, nx, nz, h)
+            if f >= threshold:
+                if k == n_z - 1:
+                    out[g] = line_z[k]
+                else:
+                    s = (f - threshold) / (f - f_above) if f != f_above else 0.0
+                    out[g] = line_z[k] + s * (line_z[k + 1] - line_z[k])
+                break
+            f_above = f
 
 
 @njit(cache=True)
