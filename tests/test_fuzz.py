@@ -144,6 +144,11 @@ def test_random_numbers_give_a_scene_or_a_scene_error(scene_docs, data, name):
 
 
 # --- mutations that keep a document valid ---------------------------------------------------
+def schema_enum(section: str, field: str) -> list:
+    """The values the scene schema allows for section.field (so a new one is fuzzed too)."""
+    return scene_schema()["properties"][section]["properties"][field]["enum"]
+
+
 FREE_VALUES = {  # fields whose every schema-valid value is also consistent with the rest
     ("physics", "sps"): st.booleans(),
     ("physics", "shepard_every"): st.integers(0, 1000),
@@ -153,13 +158,14 @@ FREE_VALUES = {  # fields whose every schema-valid value is also consistent with
     ("physics", "density_diffusion"): st.floats(0, 1),
     ("physics", "particle_shifting"): st.floats(0, 1),
     ("physics", "kernel_correction"): st.booleans(),
-    ("physics", "wall_model"): st.sampled_from(["consistent_corners", "consistent",
-                                                "monaghan_kos"]),
+    ("physics", "density_diffusion_form"): st.sampled_from(
+        schema_enum("physics", "density_diffusion_form")),
+    ("physics", "wall_model"): st.sampled_from(schema_enum("physics", "wall_model")),
     ("physics", "settle_time"): st.floats(0, 5),
     ("numerics", "cfl"): st.floats(1e-3, 1),
-    ("numerics", "integrator"): st.sampled_from(["predictor_corrector", "verlet"]),
+    ("numerics", "integrator"): st.sampled_from(schema_enum("numerics", "integrator")),
     ("numerics", "verlet_euler_every"): st.integers(1, 1000),
-    ("numerics", "pair_precision"): st.sampled_from(["float64", "float32"]),
+    ("numerics", "pair_precision"): st.sampled_from(schema_enum("numerics", "pair_precision")),
     ("numerics", "sound_speed_coef"): st.floats(1, 100),
     ("numerics", "rest_density"): st.floats(1, 1e4),
     ("run", "force_rate"): st.floats(1000, 1e5),
