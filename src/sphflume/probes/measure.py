@@ -32,15 +32,11 @@
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
 from sphflume.sph import eos
-from sphflume.sph.interpolation import shepard_interpolate
-from sphflume.sph.kernel import kernel_value
-from sphflume.sph.neighbours import row_span
+from sphflume.sph.interpolation import shepard_interpolate, shepard_sums
 from sphflume.sph.solver import Solver
 
 #: kernel volume fraction that defines the free surface
@@ -188,32 +184,10 @@ def carried_pressure(solver: Solver, px, pz, z_face) -> tuple[np.ndarray, np.nda
 
 
 @njit(cache=True)
-def volume_fraction_at(xk, zk, x, z, rho, mass, cell_start, x_min, z_min, cell_size, nx, nz, h):
-    """Kernel volume fraction sum_b V_b W(r_k - r_b), V_b = m_b / rho_b, at one point (the
-    denominator of shepard_interpolate, summed in the same order: the same number)."""
-    support2 = 4.0 * h * h
-    inv_cell = 1.0 / cell_size
-    cx = int(math.floor((xk - x_min) * inv_cell))
-    cz = int(math.floor((zk - z_min) * inv_cell))
-    den = 0.0
-    if cx >= 0 and cz >= 0 and cx < nx and cz < nz:
-        for jz in range(max(cz - 1, 0), min(cz + 2, nz)):
-            start, end = row_span(cell_start, jz * nx, cx, nx)
-            for b in range(start, end):
-                rx = xk - x[b]
-                rz = zk - z[b]
-                r2 = rx * rx + rz * rz
-                if r2 >= support2:
-                    continue
-                den += mass[b] / rho[b] * kernel_value(math.sqrt(r2), h)
-    return den
-
-
-@njit(cache=True)
 def gauge_surfaces(gauge_x, line_z, threshold, x, z, rho, mass, cell_start, x_min, z_min,
                    cell_size, nx, nz, h, out):
     """Surface height (m) on the vertical line of each gauge x: the highest downward crossing
-    of the volume fraction phi(z) = threshold between the samples ``line_z`` (ascending),
+    of the volume fraction phi(z) (the Shepard denominator, shepard_sums) = threshold between the samples ``line_z`` (ascending),
     linear between the two samples around it; line_z[-1] if the top sample is wet, line_z[0]
     if none is. The line is scanned from the top down and stops at the first wet sample, so a
     gauge costs the dry samples above the surface and one wet one, not the whole column."""
@@ -223,8 +197,8 @@ def gauge_surfaces(gauge_x, line_z, threshold, x, z, rho, mass, cell_start, x_mi
         out[g] = line_z[0]
         f_above = 0.0
         for k in range(n_z - 1, -1, -1):
-            f = volume_fraction_at(xg, line_z[k], x, z, rho, mass, cell_start, x_min, z_min,
-                                   cell_size, nx, nz, h)
+            _, f = shepard_sums(xg, line_z[k], x, z, rho, mass, rho, cell_start, x_min, z_min,
+                                cell_size, nx, nz, h)
             if f >= threshold:
                 if k == n_z - 1:
                     out[g] = line_z[k]
