@@ -313,6 +313,17 @@ def test_warnings_for_coarse_and_breaking_waves():
         composite_breakwater(0.326, 0.12, 1.3, 0.01)  # the paper's case: no warning
 
 
+def test_a_refinement_warns_when_its_coarse_phase_under_resolves_the_water_at_a_panel():
+    # the wall panel starts on the berm, 0.326 - 0.181 = 0.145 m below still water
+    split = {"split_time": 5.0, "daughters": 4}
+    with pytest.warns(SceneWarning, match=r"leaves 3.6 particle rows .* 'wall' .* a coarse "
+                                          r"dx <= 0.0322 m"):
+        composite_breakwater(0.326, 0.16, 1.3, 0.04, refinement=split)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        composite_breakwater(0.326, 0.16, 1.3, 0.03, refinement=split)  # 4.8 rows
+        composite_breakwater(0.326, 0.16, 1.3, 0.04)  # no refinement: no such warning
+
 def test_yaml_12_floats_and_defaults(tmp_path):
     path = tmp_path / "s.yaml"
     path.write_text(

@@ -38,6 +38,10 @@ __all__ = [
 
 #: limits for warnings (DESIGN sections 3, 4)
 MIN_HEIGHT_OVER_DX = 4.0
+#: a refinement's coarse phase should have at least this many particle rows of still water over
+#: the lowest point of each force panel (docs/refinement.md: the breakwater's berm, still water,
+#: 3.6 rows at dx = 0.04 m put 22 % too much force on the wall, 4.8 rows at 0.03 m 3 % too little)
+MIN_COARSE_ROWS_AT_PANEL = 4.5
 SOUND_SPEED_COEF_RANGE = (10.0, 40.0)
 
 #: size limits (errors): beyond them the lattice, the neighbour grid, the wall particles or
@@ -406,6 +410,8 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
                                                    water_level, errors, notes, blocks)
     if blocks:
         blocks = _resolve_block_faces(blocks, walls, paddle, domain, numerics, errors, notes)
+    if refinement is not None:
+        _note_coarse_rows_at_panels(panels, water_level, dx, notes)
 
     shepard = None
     if data.get("shepard_region") is not None:
@@ -1053,6 +1059,22 @@ def _resolve_block_faces(blocks, walls, paddle, domain, numerics, errors, notes)
                 break
         resolved.append(block)
     return tuple(resolved)
+def _note_coarse_rows_at_panels(panels, water_level, dx, notes):
+    """Warn where the coarse phase of a refinement resolves the still water at a force panel's
+    foot with fewer than MIN_COARSE_ROWS_AT_PANEL particle rows: the split inherits the coarse
+    phase's water there (docs/refinement.md)."""
+    for panel in panels:
+        depth = water_level - min(panel.start[1], panel.end[1])
+        if depth > 0 and depth / dx < MIN_COARSE_ROWS_AT_PANEL:
+            notes.append(
+                f"refinement: numerics.dx = {dx:g} m leaves {depth / dx:.2g} particle rows of "
+                f"still water ({depth:.3g} m) at the foot of force panel {panel.name!r} during "
+                f"the coarse phase (fewer than {MIN_COARSE_ROWS_AT_PANEL:g}); the split inherits "
+                f"its water there (breakwater berm, still water: 3.6 rows +22 % on the wall, "
+                f"4.8 rows -3 %; docs/refinement.md): a coarse dx <= "
+                f"{depth / MIN_COARSE_ROWS_AT_PANEL:.3g} m")
+
+
 def _resolve_refinement(raw, raw_run, errors) -> Refinement | None:
     """The ``refinement`` block (schema-checked): the split must fall inside the run."""
     if raw is None:
