@@ -148,9 +148,10 @@ def test_still_tank_split_continues_stably_near_the_fine_run(tanks):
     # Tolerance: the unsplit run at dx = 0.02 m itself reads the bed probe 7.5 % and the wall
     # force 12 % below hydrostatics (the pressure of a WCSPH still water column with these
     # walls is zero about 0.8 dx below the top of the particle volume; the coarse run's 14 %
-    # and 24 %). After the split the column rings (acoustic mode, 4 d / c0 = 0.045 s, about
-    # +-30 % of the force at first, halving in ~0.4 s): its mean over the window is within 3 %
-    # of the fine run's, measured 1-2 %.
+    # and 24 %). Split in place (relax_time 0) the column rings (acoustic mode, 4 d / c0 =
+    # 0.045 s): force std 27 % of hydrostatics over the first 0.1 s, 8 % at the end; with the
+    # default relaxation at frozen density 3.2 % and 2.0 %. The window's mean is within 3 % of
+    # the fine run's: measured 0.5 % (force) / 0.3 % (probe) in place, 1.9 % / 1.4 % relaxed.
     assert abs(p_split - p_fine) < 0.03, (p_split, p_fine)
     assert abs(f_split - f_fine) < 0.03, (f_split, f_fine)
     # the ringing decays
@@ -298,10 +299,10 @@ def test_refinement_round_trips_and_sets_the_measurement_spacing():
     assert scene.measurement_dx == 0.02
     again = scene_from_dict(scene_to_dict(scene), warn=False)
     assert again == scene
-    relaxed = scene_from_dict(_tank_doc(split_time=0.5, relax_time=0.03), warn=False)
-    assert relaxed.refinement.relax_time == 0.03
-    assert scene_from_dict(scene_to_dict(relaxed), warn=False) == relaxed
-    assert "relax_time" not in dump_scene(scene)  # off: the scene dumps as before
+    assert scene.refinement.relax_time == 0.03  # the default
+    in_place = scene_from_dict(_tank_doc(split_time=0.5, relax_time=0.0), warn=False)
+    assert in_place.refinement.relax_time == 0.0
+    assert scene_from_dict(scene_to_dict(in_place), warn=False) == in_place  # 0 survives
     # a scene without refinement dumps as before (no refinement key) and pays nothing
     plain = still_tank(1.0, 0.3, 0.04, end_time=1.0, warn=False)
     assert plain.refinement is None and "refinement" not in dump_scene(plain)

@@ -1194,9 +1194,8 @@ def scene_to_dict(scene: Scene) -> dict:
     if scene.refinement is not None:  # absent (not null) without one: old scenes dump as before
         out["refinement"] = {"split_time": scene.refinement.split_time,
                              "daughters": scene.refinement.daughters,
-                             "max_cfl": scene.refinement.max_cfl}
-        if scene.refinement.relax_time > 0:  # written only when on: old scenes dump as before
-            out["refinement"]["relax_time"] = scene.refinement.relax_time
+                             "max_cfl": scene.refinement.max_cfl,
+                             "relax_time": scene.refinement.relax_time}
     r = scene.run
     out["run"] = {
         "end_time": r.end_time, "force_rate": r.force_rate, "probe_rate": r.probe_rate,

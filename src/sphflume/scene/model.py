@@ -505,8 +505,9 @@ class Refinement:
     #: seconds of damped relaxation of the daughters at frozen density right after the split
     #: (0 = off; Solver.relax_at_frozen_density): the daughters of a disordered coarse fluid
     #: are out of equilibrium at the fine scale, and without it their first rearrangement
-    #: costs density and the water level (docs/refinement.md)
-    relax_time: float = 0.0
+    #: costs density and the water level (docs/refinement.md: the breakwater under waves,
+    #: dx 0.03 -> 0.015 m, raw mean maxima -14 / -9 % against -23 / -17 % in place)
+    relax_time: float = 0.03
 
     def fine_cfl(self, cfl: float) -> float:
         """CFL number of the fine phase for a run at ``cfl``: min(cfl, max_cfl)."""

@@ -166,8 +166,8 @@ properties:
         type: number
         minimum: 0
         maximum: 1
-        default: 0.0
-        description: "damped relaxation of the daughters at frozen density right after the split, s (0 = off; velocities restored after it; damping time relax_time / 3): keeps the level that the daughters' first rearrangement otherwise loses (docs/refinement.md)"
+        default: 0.03
+        description: "damped relaxation of the daughters at frozen density right after the split, s (0 = off, the split in place; velocities restored after it; damping time relax_time / 3): keeps the level that the daughters' first rearrangement otherwise loses (docs/refinement.md)"
   run:
     type: object
     additionalProperties: false
