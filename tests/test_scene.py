@@ -324,6 +324,7 @@ def test_a_refinement_warns_when_its_coarse_phase_under_resolves_the_water_at_a_
         composite_breakwater(0.326, 0.16, 1.3, 0.03, refinement=split)  # 4.8 rows
         composite_breakwater(0.326, 0.16, 1.3, 0.04)  # no refinement: no such warning
 
+
 def test_yaml_12_floats_and_defaults(tmp_path):
     path = tmp_path / "s.yaml"
     path.write_text(

@@ -187,10 +187,11 @@ def carried_pressure(solver: Solver, px, pz, z_face) -> tuple[np.ndarray, np.nda
 def gauge_surfaces(gauge_x, line_z, threshold, x, z, rho, mass, cell_start, x_min, z_min,
                    cell_size, nx, nz, h, out):
     """Surface height (m) on the vertical line of each gauge x: the highest downward crossing
-    of the volume fraction phi(z) (the Shepard denominator, shepard_sums) = threshold between the samples ``line_z`` (ascending),
-    linear between the two samples around it; line_z[-1] if the top sample is wet, line_z[0]
-    if none is. The line is scanned from the top down and stops at the first wet sample, so a
-    gauge costs the dry samples above the surface and one wet one, not the whole column."""
+    of the volume fraction phi(z) = threshold (phi the Shepard denominator, shepard_sums)
+    between the samples ``line_z`` (ascending), linear between the two samples around it;
+    line_z[-1] if the top sample is wet, line_z[0] if none is. The line is scanned from the
+    top down and stops at the first wet sample, so a gauge costs the dry samples above the
+    surface and one wet one, not the whole column."""
     n_z = line_z.size
     for g in range(gauge_x.size):
         xg = gauge_x[g]

@@ -1059,6 +1059,8 @@ def _resolve_block_faces(blocks, walls, paddle, domain, numerics, errors, notes)
                 break
         resolved.append(block)
     return tuple(resolved)
+
+
 def _note_coarse_rows_at_panels(panels, water_level, dx, notes):
     """Warn where the coarse phase of a refinement resolves the still water at a force panel's
     foot with fewer than MIN_COARSE_ROWS_AT_PANEL particle rows: the split inherits the coarse
