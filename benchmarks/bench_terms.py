@@ -3,10 +3,11 @@
 The paper's composite breakwater (d = 0.326 m, H = 0.12 m) at --dx, started from the settled
 still-water lattice; each variant turns one term off (SPS, density diffusion, artificial
 viscosity, kernel gradient correction, Shepard filter, pressure-consistent walls) or changes
-it (the renormalised density diffusion); the solver
+it (the renormalised density diffusion, SPS limited to the structure's end); the solver
 alone (no paddle motion, probes or output). The variants are timed in turn,
 --repeats times each (interleaved, so that a change of machine load hits them alike), over
---steps steps from the same state; reported: median ms per step and the ratio to the full model.
+--steps steps from the same state; reported: median ms per step and the median (and range)
+of each round's ratio to the same round's full model.
 Usage: python benchmarks/bench_terms.py [--dx 0.0125] [--steps 100] [--repeats 3] [--threads 1]
 """
 from __future__ import annotations
@@ -21,10 +22,13 @@ import numba
 
 from sphflume.flume.build import build_solver
 from sphflume.scene.breakwater import composite_breakwater
+from sphflume.scene.model import OpenBox
 
 VARIANTS = {
     "full": {},
     "no_sps": {"sps": False},
+    # SPS only from 0.22 m seaward of the mound's toe (3.62 m) to the wall (physics.sps_region)
+    "sps_from_x_3.4": {"sps_region": OpenBox(x_min=3.4)},
     "no_density_diffusion": {"density_diffusion": 0.0},
     "renormalized_diffusion": {"density_diffusion_form": "renormalized"},
     "no_artificial_viscosity": {"artificial_alpha": 0.0},
@@ -66,14 +70,16 @@ def main(argv=None):
                 s.step()
             times[name].append((time.perf_counter() - t0) / args.steps)
     n = solvers["full"].n
-    full = statistics.median(times["full"])
     print(f"breakwater d = 0.326 m, dx = {args.dx:g} m: {n} fluid particles, "
           f"{solvers['full'].walls.size} wall particles; threads {args.threads}; "
           f"{args.steps} steps x {args.repeats}; pair precision {args.pair_precision}")
-    print(f"{'variant':26s} {'ms/step':>8s} {'vs full':>8s}")
+    # each round's ratio to the same round's full model: the machine's drift cancels
+    print(f"{'variant':26s} {'ms/step':>8s} {'vs full':>8s}  {'round ratios (range)':>20s}")
     for name in VARIANTS:
         med = statistics.median(times[name])
-        print(f"{name:26s} {1e3 * med:8.2f} {med / full:8.3f}")
+        ratios = [t / f for t, f in zip(times[name], times["full"])]
+        print(f"{name:26s} {1e3 * med:8.2f} {statistics.median(ratios):8.3f}  "
+              f"{min(ratios):9.3f}-{max(ratios):.3f}")
 
 
 if __name__ == "__main__":

@@ -45,7 +45,7 @@ def fluid_rates(kernel, solver, xsph_epsilon=0.5, precision=np.float64):
     else:  # the hydrostatic diffusion form (no lagged gradients in, no raw sums out)
         unused = np.zeros(solver.n)
         kernel(*head, False, unused, unused, *out.values(), unused, unused,
-               np.empty(0, dtype=precision))
+               np.empty(0, dtype=precision), np.ones(g.n_cells, dtype=np.uint8))
     return out
 
 

@@ -16,14 +16,17 @@ PADDLE_GROUP = 1
 WALL_SPACING_RATIO = 0.5
 
 
+def box_bounds(region) -> tuple[float, float, float, float]:
+    """(x_lo, x_hi, z_lo, z_hi) of a scene OpenBox, missing bounds infinite (None: all)."""
+    if region is None:
+        return (-math.inf, math.inf, -math.inf, math.inf)
+    return tuple(math.inf * sign if v is None else float(v) for v, sign in (
+        (region.x_min, -1), (region.x_max, 1), (region.z_min, -1), (region.z_max, 1)))
+
+
 def solver_params(scene, max_escaped: int | None = None) -> SolverParams:
     """SolverParams from a resolved scene's numerics and physics."""
     num, phy = scene.numerics, scene.physics
-    region = scene.shepard_region
-    bounds = (-math.inf, math.inf, -math.inf, math.inf)
-    if region is not None:
-        bounds = tuple(math.inf * sign if v is None else float(v) for v, sign in (
-            (region.x_min, -1), (region.x_max, 1), (region.z_min, -1), (region.z_max, 1)))
     classic = phy.wall_model == "monaghan_kos"
     kwargs = dict(
         dx=num.dx, still_water_depth=num.reference_depth, still_water_level=scene.water_level,
@@ -37,7 +40,8 @@ def solver_params(scene, max_escaped: int | None = None) -> SolverParams:
         density_diffusion=phy.density_diffusion,
         density_diffusion_form=phy.density_diffusion_form,
         particle_shifting=phy.particle_shifting,
-        shepard_every=phy.shepard_every, shepard_region=bounds,
+        shepard_every=phy.shepard_every, shepard_region=box_bounds(scene.shepard_region),
+        sps_region=box_bounds(phy.sps_region),
         wall_ghost_terms=not classic,
         wall_corner_terms=phy.wall_model == "consistent_corners",
         barrier_range_dx=SUPPORT * num.h_factor if classic else 0.5,

@@ -160,6 +160,24 @@ def _build(cls, data: dict | None, **extra):
     return cls(**kwargs)
 
 
+def _resolve_open_box(name: str, raw: dict | None, errors: list[str]) -> OpenBox | None:
+    """An OpenBox from its scene mapping (None stays None); a lower bound not below its upper
+    one is an error naming the field."""
+    if raw is None:
+        return None
+    box = _build(OpenBox, raw)
+    for axis in ("x", "z"):
+        a, b = getattr(box, f"{axis}_min"), getattr(box, f"{axis}_max")
+        if a is not None and b is not None and not a < b:
+            errors.append(f"{name}: {axis}_min = {a:g} is not below {axis}_max = {b:g} "
+                          f"(allowed: {axis}_min < {axis}_max)")
+    return box
+
+
+def _open_box_dict(box: OpenBox | None) -> dict | None:
+    return None if box is None else {f.name: getattr(box, f.name) for f in fields(OpenBox)}
+
+
 def _as_point(p) -> tuple[float, float]:
     return (float(p[0]), float(p[1]))
 
@@ -301,7 +319,9 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
     dx = numerics.dx
     h = numerics.smoothing_length
     physics = _build(Physics, data.get("physics"))
-    physics = _replace(physics, shepard_every=int(physics.shepard_every))  # 30.0 is an integer
+    physics = _replace(physics, shepard_every=int(physics.shepard_every),  # 30.0 is an integer
+                       sps_region=_resolve_open_box("physics.sps_region",
+                                                    physics.sps_region, errors))
     walls = _resolve_walls(data["walls"], errors)
     blocks = _resolve_blocks(data.get("blocks", []), dx, h, errors, notes)
     if errors:
@@ -397,6 +417,9 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
     if paddle_raw is not None:
         paddle = _resolve_paddle(paddle_raw, walls, water_level, domain, numerics, errors, notes,
                                  Path(base_dir) if base_dir is not None else Path.cwd())
+    if physics.sps_region is not None and not physics.sps:
+        notes.append("physics.sps_region is set but physics.sps is false: there is no SPS "
+                     "stress to limit (the region is ignored)")
     if physics.particle_shifting > 0 and paddle is not None:
         notes.append(f"physics.particle_shifting: {physics.particle_shifting:g} with a paddle: "
                      f"measured in still water only; under waves in the breakwater (dx = 0.02 "
@@ -413,14 +436,7 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
     if refinement is not None:
         _note_coarse_rows_at_panels(panels, water_level, dx, notes)
 
-    shepard = None
-    if data.get("shepard_region") is not None:
-        shepard = _build(OpenBox, data["shepard_region"])
-        for axis in ("x", "z"):
-            a, b = getattr(shepard, f"{axis}_min"), getattr(shepard, f"{axis}_max")
-            if a is not None and b is not None and not a < b:
-                errors.append(f"shepard_region: {axis}_min = {a:g} is not below {axis}_max = "
-                              f"{b:g} (allowed: {axis}_min < {axis}_max)")
+    shepard = _resolve_open_box("shepard_region", data.get("shepard_region"), errors)
 
     run = _resolve_run(data["run"], errors)
 
@@ -1156,7 +1172,9 @@ def scene_to_dict(scene: Scene) -> dict:
         "description": scene.description,
         "water_level": scene.water_level,
         "numerics": {f.name: getattr(n, f.name) for f in fields(Numerics)},
-        "physics": {f.name: getattr(scene.physics, f.name) for f in fields(Physics)},
+        "physics": {f.name: (_open_box_dict(getattr(scene.physics, f.name))
+                             if f.name == "sps_region" else getattr(scene.physics, f.name))
+                    for f in fields(Physics)},
         "domain": {f.name: getattr(scene.domain, f.name) for f in fields(Box)},
         "walls": [],
         "fluid": [],
@@ -1191,8 +1209,7 @@ def scene_to_dict(scene: Scene) -> dict:
                           "height": b.height, "angle": b.angle, "dry_faces": b.dry_faces,
                           "spacing": b.spacing, "offset": b.offset} for b in scene.blocks]
     if scene.shepard_region is not None:
-        out["shepard_region"] = {f.name: getattr(scene.shepard_region, f.name)
-                                 for f in fields(OpenBox)}
+        out["shepard_region"] = _open_box_dict(scene.shepard_region)
     if scene.refinement is not None:  # absent (not null) without one: old scenes dump as before
         out["refinement"] = {"split_time": scene.refinement.split_time,
                              "daughters": scene.refinement.daughters,

@@ -84,6 +84,8 @@ class Physics:
     kernel_correction_at_surface: bool = False
     wall_model: str = "consistent_corners"
     settle_time: float = 0.5
+    #: where the SPS stress acts (None: everywhere); an OpenBox (defined below)
+    sps_region: "OpenBox | None" = None
 
 
 @dataclass(frozen=True)

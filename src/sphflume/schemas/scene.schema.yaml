@@ -88,6 +88,11 @@ properties:
         default: consistent_corners
         description: "consistent_corners: repulsive barrier within dx/2 plus ghost wall terms, corner-aware at convex corners (blocks, berm edge); consistent: the same with straight-wall ghost terms everywhere (the default until 2026-12-20); monaghan_kos: the classic 2h repulsive force only (SPHysics, the paper)"
       settle_time: {type: number, minimum: 0, default: 0.5, description: damped relaxation of the initial lattice before t = 0, s}
+      sps_region:
+        description: "the SPS turbulence stress acts only on fluid particles inside this box, m (null = everywhere, the paper); outside it the SPS terms cost nothing; docs/scene.md"
+        type: [object, "null"]
+        $ref: "#/$defs/open_box"
+        default: null
   domain:
     description: particles leaving this box are removed and counted (null = derived, see docs)
     type: [object, "null"]

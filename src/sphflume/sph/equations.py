@@ -118,6 +118,7 @@ def fluid_fluid_rates(
     diffusion_gradient_x, diffusion_gradient_z,
     drho_dt, ax, az, pax, paz, m_xx_out, m_xz_out, m_zz_out, gamma_x, gamma_z,
     dudx, dudz, dwdx, dwdz, xsph_u, xsph_w, visc_max, raw_grad_x, raw_grad_z, precision,
+    sps_cells,
 ):
     """Fluid-fluid rates for the first n (active, cell-sorted) fluid particles.
 
@@ -125,7 +126,9 @@ def fluid_fluid_rates(
     acceleration pax, paz and the correction matrix M_a (m_xx, m_xz, m_zz), which
     fluid_wall_forces completes with the wall terms; the kernel-sum gradient
     gamma_a = sum_b V_b grad_a W_ab (gamma_x, gamma_z); velocity gradients dudx.. when
-    want_gradients (for SPS); the XSPH velocity correction when xsph_epsilon > 0; and, for the
+    want_gradients (for SPS) and the pair's cell is flagged in ``sps_cells`` (uint8 per cell:
+    the SPS region grown by one cell, so that a particle inside it meets all its neighbours;
+    elsewhere the gradients are partial and unused); the XSPH velocity correction when xsph_epsilon > 0; and, for the
     time step of Monaghan & Kos (1999), visc_max[a] = max_b |h v_ab.r_ab / (r^2 + eta^2)|.
     With ``renormalized`` the density diffusion takes the linear part of rho_b - rho_a off
     with diffusion_gradient_x/z (renormalised_density_gradient of the previous stage) and the
@@ -208,6 +211,8 @@ def fluid_fluid_rates(
                 row = cz * nx
                 for cx in range(cx_lo, cx_hi):
                     row_end, up_start, up_end = _later_cells(cell_start, cx, cz, nx, nz)
+                    # SPS terms only for pairs met from a cell of the (grown) SPS region
+                    cell_sps = want_gradients and sps_cells[row + cx] != 0
                     for a in range(cell_start[row + cx], cell_start[row + cx + 1]):
                         xa = pos[a, 0]
                         za = pos[a, 1]
@@ -321,7 +326,7 @@ def fluid_fluid_rates(
                                     * denom * inv_dr
                                 fx -= pi_ab * gx
                                 fz -= pi_ab * gz
-                            if want_gradients:
+                            if cell_sps:
                                 # SPS stress divergence with the stresses of the previous stage
                                 sxx = txx_a + inp[b, 7]
                                 sxz = txz_a + inp[b, 8]
@@ -670,15 +675,21 @@ def shift_particles(n, x, z, gamma_x, gamma_z, near_wall, coefficient_h2, surfac
 
 
 @njit(cache=True, parallel=True)
-def sps_stress(n, rho, dudx, dudz, dwdx, dwdz, smagorinsky_delta2, isotropic_delta2,
-               tau_xx, tau_xz, tau_zz):
+def sps_stress(n, x, z, rho, dudx, dudz, dwdx, dwdz, smagorinsky_delta2, isotropic_delta2,
+               x_lo, x_hi, z_lo, z_hi, tau_xx, tau_xz, tau_zz):
     """Sub-particle-scale stress tau (Pa) from the velocity gradient (Gotoh et al. 2001; SPHysics).
 
     S_ij = (d_i u_j + d_j u_i)/2, |S| = sqrt(2 S_ij S_ij), nu_t = (Cs D)^2 |S|,
     tau_ij / rho = 2 nu_t S_ij - 2/3 nu_t S_kk delta_ij - 2/3 C_I D^2 |S|^2 delta_ij.
-    ``smagorinsky_delta2`` = (Cs D)^2, ``isotropic_delta2`` = C_I D^2.
+    ``smagorinsky_delta2`` = (Cs D)^2, ``isotropic_delta2`` = C_I D^2. Particles outside the
+    SPS region [x_lo, x_hi] x [z_lo, z_hi] get tau = 0 (infinite bounds: everywhere).
     """
     for a in prange(n):
+        if not (x_lo <= x[a] <= x_hi and z_lo <= z[a] <= z_hi):
+            tau_xx[a] = 0.0
+            tau_xz[a] = 0.0
+            tau_zz[a] = 0.0
+            continue
         sxx = dudx[a]
         szz = dwdz[a]
         sxz = 0.5 * (dudz[a] + dwdx[a])

@@ -81,6 +81,9 @@ class SolverParams:
     #: stay float64; equations.fluid_fluid_rates)
     pair_precision: str = "float64"
     shepard_region: tuple[float, float, float, float] = (-math.inf, math.inf, -math.inf, math.inf)
+    #: (x_lo, x_hi, z_lo, z_hi) of the box where the SPS stress acts (sps_cells); infinite
+    #: bounds: everywhere (the paper). Outside it tau = 0 and its pair terms are not computed
+    sps_region: tuple[float, float, float, float] = (-math.inf, math.inf, -math.inf, math.inf)
     max_escaped: int = 0                #: escapes tolerated before the run stops (-1: any number)
     #: particles above the domain fly on (the neighbour search takes them in its top row of
     #: cells) instead of escaping: splashes and jets come back down; through the sides and the
@@ -126,6 +129,22 @@ DIFFUSION_FORMS = ("hydrostatic", "renormalized")
 
 #: working precisions of the pair loop (SolverParams.pair_precision)
 PAIR_PRECISIONS = {"float64": np.float64, "float32": np.float32}
+
+
+def sps_cells(grid, region) -> np.ndarray:
+    """uint8 flag per cell of ``grid``: 1 where the cell meets ``region`` (x_lo, x_hi, z_lo,
+    z_hi) grown by one cell (2h) on every side, so that every neighbour of a particle inside
+    the region lies in a flagged cell (equations.fluid_fluid_rates computes the SPS terms of
+    the pairs met from those cells only)."""
+    x_lo, x_hi, z_lo, z_hi = region
+    if not (x_lo <= x_hi and z_lo <= z_hi):
+        raise ValueError(f"sps_region {region!r}: each lower bound must be <= its upper bound")
+    edges_x = grid.x_min + grid.size * np.arange(grid.nx + 1)
+    edges_z = grid.z_min + grid.size * np.arange(grid.nz + 1)
+    # cell [e_k, e_k+1] meets [lo - size, hi + size]
+    in_x = (edges_x[1:] >= x_lo - grid.size) & (edges_x[:-1] <= x_hi + grid.size)
+    in_z = (edges_z[1:] >= z_lo - grid.size) & (edges_z[:-1] <= z_hi + grid.size)
+    return (in_z[:, None] & in_x[None, :]).astype(np.uint8).ravel()  # row-major, z slow
 
 
 class WallMotion(Protocol):
@@ -256,6 +275,7 @@ class Solver:
                                if corners else np.zeros(walls.size)
                                for f in ("end_x", "end_z", "end_spacing"))
         self.dudx, self.dudz, self.dwdx, self.dwdz = (np.zeros(n) for _ in range(4))
+        self._sps_cells = sps_cells(g, params.sps_region)
         self.xsph_u, self.xsph_w = np.zeros(n), np.zeros(n)
         self.adv_u, self.adv_w = np.zeros(n), np.zeros(n)
         self.visc_max = np.zeros(n)
@@ -417,7 +437,7 @@ class Solver:
             self.drho_dt, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz, self.m_zz,
             self.gamma_x, self.gamma_z, self.dudx, self.dudz, self.dwdx, self.dwdz,
             self.xsph_u, self.xsph_w, self.visc_max, self._raw_grad_x, self._raw_grad_z,
-            self._pair_precision)
+            self._pair_precision, self._sps_cells)
         if self._renormalized:  # the next stage's gradients (M_a is the fluid particles')
             equations.renormalised_density_gradient(
                 n, self._raw_grad_x, self._raw_grad_z, self.m_xx, self.m_xz, self.m_zz,
@@ -438,8 +458,9 @@ class Solver:
             self.drho_dt[:n] = 0.0
         if prm.sps:
             delta2 = prm.dx * prm.dx
-            equations.sps_stress(n, self.rho, self.dudx, self.dudz, self.dwdx, self.dwdz,
-                                 (prm.smagorinsky_cs**2) * delta2, prm.isotropic_ci * delta2,
+            equations.sps_stress(n, self.x, self.z, self.rho, self.dudx, self.dudz, self.dwdx,
+                                 self.dwdz, (prm.smagorinsky_cs**2) * delta2,
+                                 prm.isotropic_ci * delta2, *prm.sps_region,
                                  self.tau_xx, self.tau_xz, self.tau_zz)
         if prm.xsph_epsilon > 0.0:
             integrator.add_arrays(n, self.u, self.xsph_u, self.adv_u)
