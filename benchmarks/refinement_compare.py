@@ -5,12 +5,16 @@
 
 Per run: wall seconds (the run's own count), mean/std of the per-wave 1st and 2nd maxima of
 the panel force (sphflume.analysis.peaks, raw and 10 Hz low-passed) over the window, and the
-relative difference of each mean from the run named ``fine`` (or the last one).
+relative difference of each mean from the run named ``fine`` (or the last one). With
+``--windows START END STEP``, per window of that length: the mean wall force, the flume level
+(`flume_level`), the mean of the gauges' mean elevations, the wave height (largest minus
+smallest elevation) at the gauges ``toe`` and ``wall``, and the mean paddle position.
 """
 from __future__ import annotations
 
 import argparse
 
+import numpy as np
 import xarray as xr
 
 from sphflume.analysis.case import uniform_series
@@ -34,12 +38,38 @@ def statistics(path, period, window, lowpass_hz):
     return out
 
 
+def window_table(path, start, end, step):
+    """Rows of per-window means (see the module docstring) for one run."""
+    ds = xr.open_dataset(path, decode_timedelta=False)
+    t = ds.time.values
+    gauges = [str(g) for g in ds.gauge.values]
+    rows = []
+    for a in np.arange(start, end - 1e-9, step):
+        sel = (t >= a) & (t < a + step)
+        if not sel.any():
+            continue
+        eta = ds.gauge_elevation.values[:, sel]
+        row = {"window": f"{a:.1f}-{a + step:.1f}",
+               "force_N": float(np.mean(ds.wall_force.values[0, sel])),
+               "level_mm": 1e3 * float(np.mean(ds.flume_level.values[sel])),
+               "gauge_mean_mm": 1e3 * float(np.mean(np.nanmean(eta, axis=1))),
+               "paddle_mm": 1e3 * float(np.mean(ds.paddle_position.values[sel]))}
+        for name in ("toe", "wall"):
+            if name in gauges:
+                e = eta[gauges.index(name)]
+                row[f"H_{name}_mm"] = 1e3 * float(np.nanmax(e) - np.nanmin(e))
+        rows.append(row)
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--period", type=float, default=1.3)
     ap.add_argument("--window", type=float, nargs=2, required=True)
     ap.add_argument("--lowpass", type=float, default=10.0)
     ap.add_argument("--per-wave", action="store_true", help="also print every wave's maxima")
+    ap.add_argument("--windows", type=float, nargs=3, metavar=("START", "END", "STEP"),
+                    help="also print per-window means (force, level, gauges, wave heights)")
     ap.add_argument("runs", nargs="+", help="name=forces.nc")
     args = ap.parse_args(argv)
     runs = dict(r.split("=", 1) for r in args.runs)
@@ -66,6 +96,10 @@ def main(argv=None):
                 for _, row in pw.iterrows():
                     print(f"      {label:3s} wave at {row.t_start:6.2f} s: 1st {row.F_first:7.1f} "
                           f"at {row.t_first:6.3f} s, 2nd {row.F_second:7.1f} at {row.t_second:6.3f} s")
+        if args.windows:
+            for row in window_table(runs[name], *args.windows):
+                print("      " + "  ".join(f"{k} {v:.1f}" if isinstance(v, float) else f"{k} {v}"
+                                         for k, v in row.items()))
 
 
 if __name__ == "__main__":
