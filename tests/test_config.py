@@ -149,3 +149,37 @@ def test_physics_overrides_reach_every_scene_and_bad_ones_are_named():
     text = str(err.value)
     assert "physics: unknown field 'density_difusion'" in text
     assert "physics.artificial_alpha: 2 is out of range" in text
+
+
+def test_a_physics_override_with_a_box_reaches_the_scene_and_a_bad_one_is_named():
+    # physics.sps_region refers to the scene schema's shared box definition: the config's
+    # physics check must resolve it
+    from sphflume.scene.breakwater import breakwater_from_config
+    from sphflume.study import ConfigError, validate_config
+
+    case = [{"id": "d0.326_H0.08", "d": 0.326, "H": 0.08}]
+    config = validate_config({"cases": case, "physics": {"sps_region": {"x_min": 3.4}}})
+    scene = breakwater_from_config(config, 0.326, 0.08, dx=0.04, warn=False)
+    assert scene.physics.sps_region.x_min == 3.4 and scene.physics.sps_region.x_max is None
+    with pytest.raises(ConfigError, match=r"physics.sps_region: unknown field 'x_mn'"):
+        validate_config({"cases": case, "physics": {"sps_region": {"x_mn": 3.4}}})
+
+
+def test_schema_descriptions_are_text():
+    # a flow mapping {description: spacing, m} parses as a description "spacing" plus a key
+    # "m": every description must survive YAML whole, and no key may be left without a value
+    from sphflume.scene.loader import scene_schema
+    from sphflume.study import config_schema
+
+    def keys_without_value(node, path=""):
+        if isinstance(node, dict):
+            for key, value in node.items():
+                if value is None and key != "default":
+                    yield f"{path}/{key}"
+                yield from keys_without_value(value, f"{path}/{key}")
+        elif isinstance(node, list):
+            for i, value in enumerate(node):
+                yield from keys_without_value(value, f"{path}/{i}")
+
+    for schema in (scene_schema(), config_schema()):
+        assert list(keys_without_value(schema)) == []

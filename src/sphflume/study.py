@@ -103,7 +103,9 @@ def _physics_errors(physics: dict) -> list[str]:
     ``physics.<field>`` (the scene's defaults are not filled in: unset fields keep them)."""
     from sphflume.scene.loader import scene_schema
 
-    wrapper = {"type": "object", "properties": {"physics": scene_schema()["properties"]["physics"]}}
+    schema = scene_schema()
+    wrapper = {"type": "object", "properties": {"physics": schema["properties"]["physics"]},
+               "$defs": schema["$defs"]}  # physics.sps_region refers to #/$defs/open_box
     return schema_errors({"physics": physics}, wrapper)
 
 

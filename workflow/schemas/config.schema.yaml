@@ -22,11 +22,11 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      toe_x: {type: number, exclusiveMinimum: 0, default: 3.62, description: mound toe x from the paddle, m}
-      mound_height: {type: number, exclusiveMinimum: 0, default: 0.181, description: mound height, m}
+      toe_x: {type: number, exclusiveMinimum: 0, default: 3.62, description: "mound toe x from the paddle, m"}
+      mound_height: {type: number, exclusiveMinimum: 0, default: 0.181, description: "mound height, m"}
       slope: {type: number, exclusiveMinimum: 0, default: 3.0, description: seaward slope run/rise}
-      berm_width: {type: number, minimum: 0, default: 0.2, description: berm width in front of the wall, m}
-      wall_crest: {type: number, exclusiveMinimum: 0, default: 0.566, description: wall crest above the bottom, m}
+      berm_width: {type: number, minimum: 0, default: 0.2, description: "berm width in front of the wall, m"}
+      wall_crest: {type: number, exclusiveMinimum: 0, default: 0.566, description: "wall crest above the bottom, m"}
   cases:
     type: array
     description: explicit case list (the paper's two series by default)
@@ -37,8 +37,8 @@ properties:
       required: [id, d, H]
       properties:
         id: {type: string, pattern: "^[A-Za-z0-9_.-]+$", description: case id (a Snakemake wildcard)}
-        d: {type: number, exclusiveMinimum: 0, description: still-water depth at the paddle, m}
-        H: {type: number, exclusiveMinimum: 0, description: target wave height, m}
+        d: {type: number, exclusiveMinimum: 0, description: "still-water depth at the paddle, m"}
+        H: {type: number, exclusiveMinimum: 0, description: "target wave height, m"}
         series:
           description: which paper series (tables/figures) the case belongs to
           oneOf:
@@ -60,8 +60,8 @@ properties:
     default: {}
     properties:
       profile: {type: string, default: quick, description: name of the resolution profile}
-      dx: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.02, description: particle spacing, m}
-      end_time: {type: number, exclusiveMinimum: 0, default: 20.0, description: simulated time, s}
+      dx: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.02, description: "particle spacing, m"}
+      end_time: {type: number, exclusiveMinimum: 0, default: 20.0, description: "simulated time, s"}
       integrator:
         type: string
         enum: [predictor_corrector, verlet]
@@ -98,7 +98,7 @@ properties:
         maxItems: 2
         default: [8.0, 20.0]
         description: statistics window [start, end], s
-      lowpass_hz: {type: number, exclusiveMinimum: 0, default: 10.0, description: zero-phase low-pass cutoff, Hz}
+      lowpass_hz: {type: number, exclusiveMinimum: 0, default: 10.0, description: "zero-phase low-pass cutoff, Hz"}
   snapshots:
     type: object
     additionalProperties: false
@@ -114,7 +114,7 @@ properties:
     description: "`snakemake convergence`: chosen cases re-run at a series of dx (speed against error)"
     properties:
       cases: {type: array, items: {type: string}, default: [], description: case ids from cases (or grid)}
-      dx: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.1}, default: [], description: particle spacings, m}
+      dx: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 0.1}, default: [], description: "particle spacings, m"}
       end_time: {type: number, exclusiveMinimum: 0, description: "simulated time, s (default: resolution.end_time)"}
       window:
         type: array

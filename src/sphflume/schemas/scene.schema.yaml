@@ -20,7 +20,7 @@ properties:
     additionalProperties: false
     required: [dx]
     properties:
-      dx: {type: number, exclusiveMinimum: 0, description: initial particle spacing, m}
+      dx: {type: number, exclusiveMinimum: 0, description: "initial particle spacing, m"}
       h_factor:
         type: number
         exclusiveMinimum: 0
@@ -48,8 +48,8 @@ properties:
         enum: [float64, float32]
         default: float64
         description: "arithmetic of the fluid-fluid pair terms (positions and r stay float64): float32 is faster, its rates agree with float64 to about 1e-6 of their largest values (docs/scene.md)"
-      rest_density: {type: number, exclusiveMinimum: 0, default: 1000.0, description: rho0, kg/m^3}
-      gravity: {type: number, exclusiveMinimum: 0, default: 9.81, description: g, m/s^2 (acts towards -z)}
+      rest_density: {type: number, exclusiveMinimum: 0, default: 1000.0, description: "rho0, kg/m^3"}
+      gravity: {type: number, exclusiveMinimum: 0, default: 9.81, description: "g, m/s^2 (acts towards -z)"}
       wall_clearance:
         type: number
         minimum: 0
@@ -71,7 +71,7 @@ properties:
         default: 30
         description: Shepard density filter every N steps (0 = off)
       xsph_epsilon: {type: number, minimum: 0, maximum: 1, default: 0.0, description: XSPH epsilon}
-      viscosity: {type: number, minimum: 0, default: 1.0e-6, description: kinematic viscosity nu0, m^2/s}
+      viscosity: {type: number, minimum: 0, default: 1.0e-6, description: "kinematic viscosity nu0, m^2/s"}
       artificial_alpha: {type: number, minimum: 0, maximum: 1, default: 0.02, description: Monaghan artificial viscosity alpha (paper 0)}
       density_diffusion: {type: number, minimum: 0, maximum: 1, default: 0.1, description: delta-SPH density diffusion delta (paper 0)}
       density_diffusion_form:
@@ -87,7 +87,7 @@ properties:
         enum: [consistent, consistent_corners, monaghan_kos]
         default: consistent_corners
         description: "consistent_corners: repulsive barrier within dx/2 plus ghost wall terms, corner-aware at convex corners (blocks, berm edge); consistent: the same with straight-wall ghost terms everywhere (the default until 2026-12-20); monaghan_kos: the classic 2h repulsive force only (SPHysics, the paper)"
-      settle_time: {type: number, minimum: 0, default: 0.5, description: damped relaxation of the initial lattice before t = 0, s}
+      settle_time: {type: number, minimum: 0, default: 0.5, description: "damped relaxation of the initial lattice before t = 0, s"}
       sps_region:
         description: "the SPS turbulence stress acts only on fluid particles inside this box, m (null = everywhere, the paper); outside it the SPS terms cost nothing; docs/scene.md"
         type: [object, "null"]
@@ -119,8 +119,8 @@ properties:
       additionalProperties: false
       required: [x]
       properties:
-        name: {type: string, description: unique name (default g0, g1, ...)}
-        x: {type: number, description: gauge position, m}
+        name: {type: string, description: "unique name (default g0, g1, ...)"}
+        x: {type: number, description: "gauge position, m"}
   probes:
     type: array
     default: []
@@ -129,7 +129,7 @@ properties:
       additionalProperties: false
       required: [x, z]
       properties:
-        name: {type: string, description: unique name (default p0, p1, ...)}
+        name: {type: string, description: "unique name (default p0, p1, ...)"}
         x: {type: number, description: m}
         z: {type: number, description: m}
   force_panels:
@@ -155,7 +155,7 @@ properties:
     additionalProperties: false
     required: [split_time]
     properties:
-      split_time: {type: number, exclusiveMinimum: 0, description: simulated time of the split, s (before run.end_time)}
+      split_time: {type: number, exclusiveMinimum: 0, description: "simulated time of the split, s (before run.end_time)"}
       daughters:
         type: integer
         enum: [2, 3, 4]
@@ -178,14 +178,14 @@ properties:
     additionalProperties: false
     required: [end_time]
     properties:
-      end_time: {type: number, exclusiveMinimum: 0, description: simulated time, s}
-      force_rate: {type: number, minimum: 1000, default: 1000.0, description: force panel output rate, Hz}
+      end_time: {type: number, exclusiveMinimum: 0, description: "simulated time, s"}
+      force_rate: {type: number, minimum: 1000, default: 1000.0, description: "force panel output rate, Hz"}
       probe_rate:
         type: [number, "null"]
         exclusiveMinimum: 0
         default: null
         description: pressure probe output rate, Hz (null = force_rate)
-      gauge_rate: {type: number, minimum: 50, default: 50.0, description: gauge output rate, Hz}
+      gauge_rate: {type: number, minimum: 50, default: 50.0, description: "gauge output rate, Hz"}
       snapshot_times:
         type: array
         default: []
@@ -235,7 +235,7 @@ $defs:
     additionalProperties: false
     required: [vertices]
     properties:
-      name: {type: string, description: unique name (default wall0, wall1, ...)}
+      name: {type: string, description: "unique name (default wall0, wall1, ...)"}
       vertices:
         type: array
         minItems: 2
@@ -263,7 +263,7 @@ $defs:
             x_min: {type: number}
             x_max: {type: number}
             z_min: {type: number}
-            z_max: {type: number, description: free surface of this region, m}
+            z_max: {type: number, description: "free surface of this region, m"}
       - if: {required: [type], properties: {type: {const: fill}}}
         then:
           additionalProperties: false
@@ -271,14 +271,14 @@ $defs:
           properties:
             type: {const: fill}
             name: {type: string}
-            level: {type: number, description: fill with water up to this z, m}
+            level: {type: number, description: "fill with water up to this z, m"}
             x_min: {type: [number, "null"], description: "m (null = paddle x0, else domain x_min)"}
             x_max: {type: [number, "null"], description: m (null = domain x_max)}
   paddle:
     additionalProperties: false
     required: [wave]
     properties:
-      x0: {type: number, default: 0.0, description: rest position of the paddle face, m}
+      x0: {type: number, default: 0.0, description: "rest position of the paddle face, m"}
       z_min: {type: [number, "null"], default: null, description: "bottom of the face, m (null = bed at x0)"}
       z_max: {type: [number, "null"], default: null, description: "top of the face, m (null = domain z_max)"}
       depth:
@@ -350,7 +350,7 @@ $defs:
     additionalProperties: false
     required: [start, end]
     properties:
-      name: {type: string, description: unique name (default panel0, ...)}
+      name: {type: string, description: "unique name (default panel0, ...)"}
       start: {$ref: "#/$defs/point"}
       end: {$ref: "#/$defs/point"}
       n_probes: {type: [integer, "null"], minimum: 1, default: null, description: number of probes}
@@ -369,7 +369,7 @@ $defs:
     additionalProperties: false
     required: [center, width, height]
     properties:
-      name: {type: string, description: unique name (default block0, block1, ...)}
+      name: {type: string, description: "unique name (default block0, block1, ...)"}
       center: {$ref: "#/$defs/point", description: "[x, z] of the block's centre, m"}
       width: {type: number, exclusiveMinimum: 0, description: "side along the block's own x axis (bottom and top faces), m; at least dx"}
       height: {type: number, exclusiveMinimum: 0, description: "side along the block's own z axis (left and right faces), m; at least dx"}
