@@ -384,30 +384,3 @@ def test_relaxation_at_frozen_density_moves_only_positions_and_calms_the_daughte
     print(f"daughters' median acceleration: in place {acc['plain']:.2f} m/s^2, relaxed "
           f"{acc['relaxed']:.2f} m/s^2; largest move {1000 * info1['relaxed_max_move']:.1f} mm")
     assert acc["relaxed"] < 0.35 * acc["plain"]
-
-
-def test_relaxation_can_hold_the_free_surface_band():
-    # hold_surface: the particles of the free-surface band keep their positions exactly while
-    # the interior rearranges at frozen density
-    from sphflume.validation.tanks import still_tank as tank_solver
-
-    solver = tank_solver(0.6, 0.3, 0.02)
-    rng = np.random.default_rng(5)
-    n = solver.n
-    solver.x[:n] += rng.uniform(-0.15, 0.15, n) * 0.02
-    solver.z[:n] += rng.uniform(-0.15, 0.15, n) * 0.02
-    solver._sort()
-    solver._rates()
-    band = np.zeros(n, dtype=bool)
-    band[solver.particle_id[:n][(np.hypot(solver.gamma_x[:n], solver.gamma_z[:n])
-                                 > solver._shift_surface_limit) & (solver._near_wall[:n] == 0)]] = True
-    before = np.empty((3, n))
-    before[:, solver.particle_id[:n]] = (solver.x[:n], solver.z[:n], solver.rho[:n])
-    solver.relax_at_frozen_density(0.01, 0.0033, hold_surface=True)
-    after = np.empty((3, n))
-    after[:, solver.particle_id[:n]] = (solver.x[:n], solver.z[:n], solver.rho[:n])
-    top = (before[1] > 0.3 - 0.025) & (before[0] > 0.06) & (before[0] < 0.54)  # top row
-    assert band[top].mean() > 0.9 and band.mean() < 0.25
-    np.testing.assert_array_equal(after[:2, band], before[:2, band])
-    assert np.max(np.hypot(*(after[:2, ~band] - before[:2, ~band]))) > 1e-4
-    np.testing.assert_array_equal(after[2], before[2])

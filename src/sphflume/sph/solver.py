@@ -603,8 +603,7 @@ class Solver:
                  "particles": self.particle_id[idx].tolist(),
                  "x": self._y0["x"][idx].tolist(), "z": self._y0["z"][idx].tolist()})
 
-    def relax_at_frozen_density(self, duration: float, damping_time: float,
-                                hold_surface: bool = False):
+    def relax_at_frozen_density(self, duration: float, damping_time: float):
         """Let the particles rearrange at fixed densities, then give them back their velocities.
 
         :meth:`settle` for ``duration`` seconds of pseudo-time (velocities damped with
@@ -615,32 +614,14 @@ class Solver:
         its densities; with the density free, that first rearrangement changes the densities
         instead (the kernel sum falls as the particles spread, the continuity density with it)
         and the fluid then compacts under its own weight (after a particle split:
-        docs/refinement.md). With ``hold_surface`` the particles of the free-surface band
-        (|grad C| above the shifting's surface limit at the start, no wall particle within 2h)
-        keep their positions: only the rest rearranges. Returns the largest displacement (m).
+        docs/refinement.md). Returns the largest displacement (m).
         """
         n = self.n
         before = np.empty((4, n))  # u, w, x, z by particle id (the sort permutes the arrays)
         before[:, self.particle_id[:n]] = (self.u[:n], self.w[:n], self.x[:n], self.z[:n])
-        hold = None
-        if hold_surface:
-            active = self.n_active
-            # as particle shifting tells the free-surface band: a truncated kernel, no wall
-            band = ((np.hypot(self.gamma_x[:active], self.gamma_z[:active])
-                     > self._shift_surface_limit) & (self._near_wall[:active] == 0))
-            held = np.zeros(n, dtype=bool)  # by particle id
-            held[self.particle_id[:active][band]] = True
-
-            def hold():
-                ids = self.particle_id[:n]
-                rows = np.flatnonzero(held[ids])
-                self.x[rows] = before[2, ids[rows]]
-                self.z[rows] = before[3, ids[rows]]
-                self.u[rows] = 0.0
-                self.w[rows] = 0.0
         self._frozen_density = True
         try:
-            self.settle(duration, damping_time=damping_time, after_step=hold)
+            self.settle(duration, damping_time=damping_time)
         finally:
             self._frozen_density = False
         u, w, x, z = before[:, self.particle_id[:n]]
@@ -650,7 +631,7 @@ class Solver:
         self.dt = self._next_dt()
         return float(np.max(np.hypot(self.x[:n] - x, self.z[:n] - z)))
 
-    def settle(self, duration: float, damping_time: float = 0.02, after_step=None):
+    def settle(self, duration: float, damping_time: float = 0.02):
         """Relax the initial lattice towards equilibrium before a run.
 
         Steps for ``duration`` seconds of pseudo-time with the velocities damped after each step
@@ -658,8 +639,7 @@ class Solver:
         to where it was. A lattice cut from a square grid is not in SPH equilibrium next to a
         repulsive wall (the wall force reaches 2h into the fluid) nor at the free surface; without
         this the start-up transient rings on, because the paper's model (laminar + SPS viscosity)
-        has almost no dissipation of acoustic waves. ``after_step``: called after each damped
-        step (relax_at_frozen_density holds particles with it).
+        has almost no dissipation of acoustic waves.
         """
         if duration <= 0:
             return
@@ -675,8 +655,6 @@ class Solver:
                 self.w[:n] *= factor
                 self.u_previous[:n] *= factor
                 self.w_previous[:n] *= factor
-                if after_step is not None:
-                    after_step()
         finally:
             self.motions = motions
         self.time, self.step_count = t_start, steps_start
