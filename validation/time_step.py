@@ -220,6 +220,9 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
     # one series per case and spacing (a case run at several dx is several series)
     series = sorted({(c, float(d)) for c, d in zip(df.case, df.dx_m)})
     markers = dict(zip(series, "osD^v<>ph"))
+    # one colour per series on every panel (the axes' cycle would shift on a panel where a
+    # series has no values: the quasi-standing case has no second maximum)
+    colours = dict(zip(series, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
     for ax, q in zip(axes, quantities):
         g = df[df.quantity == q]
         twin = _is(g, TWIN)
@@ -241,7 +244,7 @@ def plot(df: pd.DataFrame, stem: Path) -> None:
                 continue  # no reference at this dx
             c = g[here & ~twin & ~verlet & ~single].sort_values("speed_up")
             line, = ax.plot(c.speed_up, 100 * c.error_vs_reference, marker=markers[key],
-                            label=f"{case} ({1000 * dx:g} mm)")
+                            color=colours[key], label=f"{case} ({1000 * dx:g} mm)")
             t = g[here & twin]
             ax.plot(t.speed_up, 100 * t.error_vs_reference, ls="none", marker=markers[key],
                     mfc="none", mec=line.get_color(),
