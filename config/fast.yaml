@@ -6,7 +6,9 @@
 # dx = 20 mm and the breaking one at 10 mm (10 s each) the force statistics stayed within the
 # noise twins' spread, the incident heights within 2 % at 20 mm (4 % low at 10 mm, where a
 # noise twin alone moves it by 3 %), and no particle was lost to the numerics; the paper's case projects to 3.9-4.5 h on
-# 2 cores instead of about 12 h.
+# 2 cores instead of about 12 h. Rerun with the corner-aware walls (2026-12-22, README "Time step and
+# integrator"): the same at d = 0.326 m (H = 0.08, 0.14, 0.16 m); at the almost-dry toe (d = 0.186 m,
+# 25 mm) its two-wave maxima moved +26 / -31 % against the noise twin's +2 / -7 %, the incident height -4 %.
 # Keys not given here keep the values of the other files.
 resolution:
   integrator: verlet
