@@ -447,8 +447,10 @@ def fluid_wall_forces(
        f = phi A eps (1 - q)/sqrt(q) n_j, q = psi / barrier_range < 1, A = 0.01 c_a^2/(beta^2 h)
        (less c_a u_n/(beta h) when moving away, not below 0), eps = max(eps_z, eps_p) + eps_u:
        eps_z = 0.02 + depth of the wall particle below still water / h_swl (1 near the bottom),
-       eps_p = P_a^+/(rho0 g h_swl) (ours: as stiff as the local pressure needs above still
-       water), eps_u = min(40 |u_n|/c0, 1) when approaching. SPHysics uses barrier_range = 2h.
+       eps_p = |P_a|/(rho0 g h_swl) (ours: as stiff as the local pressure needs above still
+       water, and in tension, where the ghost term below pulls a particle towards the wall:
+       a particle lying on the almost-dry berm went through it at CFL 0.4 with P_a^+ here),
+       eps_u = min(40 |u_n|/c0, 1) when approaching. SPHysics uses barrier_range = 2h.
     2. Ghost half-plane (ours, after the semi-analytical walls of Kulasegaram et al. 2004):
        the fluid beyond the wall that a truncated kernel misses, mirrored with P_g = P_a and a
        mirrored normal velocity, adds to the pressure term phi (2 P_a/rho_a) Lambda(psi) n_j and
@@ -505,7 +507,7 @@ def fluid_wall_forces(
         # clamp: a particle that left the grid during a stage still sees the edge cells
         cx = min(max(int(math.floor((xa - x_min) * inv_cell)), 0), nx - 1)
         cz = min(max(int(math.floor((za - z_min) * inv_cell)), 0), nz - 1)
-        eps_p = max(p[a], 0.0) / (rest_density * gravity * still_water_depth)
+        eps_p = abs(p[a]) / (rest_density * gravity * still_water_depth)
         ghost_p = 2.0 * p[a] / rhoa
         s_ax = 0.0
         s_az = 0.0
