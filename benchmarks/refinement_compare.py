@@ -40,20 +40,24 @@ def statistics(path, period, window, lowpass_hz):
 
 def window_table(path, start, end, step):
     """Rows of per-window means (see the module docstring) for one run."""
-    ds = xr.open_dataset(path, decode_timedelta=False)
-    t = ds.time.values
-    gauges = [str(g) for g in ds.gauge.values]
+    with xr.open_dataset(path, decode_timedelta=False) as ds:  # each series read once
+        t = ds.time.values
+        gauges = [str(g) for g in ds.gauge.values]
+        elevation = ds.gauge_elevation.values
+        force = ds.wall_force.values[0]
+        level = ds.flume_level.values
+        paddle = ds.paddle_position.values
     rows = []
     for a in np.arange(start, end - 1e-9, step):
         sel = (t >= a) & (t < a + step)
         if not sel.any():
             continue
-        eta = ds.gauge_elevation.values[:, sel]
+        eta = elevation[:, sel]
         row = {"window": f"{a:.1f}-{a + step:.1f}",
-               "force_N": float(np.mean(ds.wall_force.values[0, sel])),
-               "level_mm": 1e3 * float(np.mean(ds.flume_level.values[sel])),
+               "force_N": float(np.mean(force[sel])),
+               "level_mm": 1e3 * float(np.mean(level[sel])),
                "gauge_mean_mm": 1e3 * float(np.mean(np.nanmean(eta, axis=1))),
-               "paddle_mm": 1e3 * float(np.mean(ds.paddle_position.values[sel]))}
+               "paddle_mm": 1e3 * float(np.mean(paddle[sel]))}
         for name in ("toe", "wall"):
             if name in gauges:
                 e = eta[gauges.index(name)]

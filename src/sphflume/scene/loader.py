@@ -178,6 +178,11 @@ def _open_box_dict(box: OpenBox | None) -> dict | None:
     return None if box is None else {f.name: getattr(box, f.name) for f in fields(OpenBox)}
 
 
+def _plain(value):
+    """A scene field's value as YAML writes it (a box as its mapping)."""
+    return _open_box_dict(value) if isinstance(value, OpenBox) else value
+
+
 def _as_point(p) -> tuple[float, float]:
     return (float(p[0]), float(p[1]))
 
@@ -1172,9 +1177,7 @@ def scene_to_dict(scene: Scene) -> dict:
         "description": scene.description,
         "water_level": scene.water_level,
         "numerics": {f.name: getattr(n, f.name) for f in fields(Numerics)},
-        "physics": {f.name: (_open_box_dict(getattr(scene.physics, f.name))
-                             if f.name == "sps_region" else getattr(scene.physics, f.name))
-                    for f in fields(Physics)},
+        "physics": {f.name: _plain(getattr(scene.physics, f.name)) for f in fields(Physics)},
         "domain": {f.name: getattr(scene.domain, f.name) for f in fields(Box)},
         "walls": [],
         "fluid": [],
