@@ -408,3 +408,18 @@ def test_docs_example_loads(root):
     p = scene.fluid_particles()
     assert p.x.min() == pytest.approx(0.005) and p.x.max() < 2.0 + 3 * 0.3
     assert scene.paddle.depth == pytest.approx(0.3) and scene.walls[0].fluid_side == "left"
+
+
+def test_greedy_spacing_keeps_what_comparing_with_every_kept_point_keeps():
+    from sphflume.scene.lattice import _greedy_spaced
+
+    rng = np.random.default_rng(7)
+    x, z = rng.uniform(-0.3, 0.2, 600), rng.uniform(0.0, 0.1, 600)
+    spacing = 0.012
+    kept: list[int] = []
+    for k in range(x.size):  # the definition: each point against every point kept before it
+        if all(math.hypot(x[k] - x[m], z[k] - z[m]) >= spacing for m in kept):
+            kept.append(k)
+    keep = _greedy_spaced(x, z, spacing)
+    assert np.flatnonzero(keep).tolist() == kept
+    assert 0 < keep.sum() < x.size  # the draw exercises both outcomes

@@ -123,14 +123,32 @@ def push_to_wall_clearance(x, z, x_fixed, z_fixed, box, segments, clearance, min
         gap, _ = cKDTree(np.column_stack([x_fixed, z_fixed])).query(
             np.column_stack([xn, zn]), k=1)
         ok &= gap >= min_spacing * (1 - 1e-9)
-    kept: list[int] = []
-    for k in np.flatnonzero(ok):
-        if any(math.hypot(xn[k] - xn[m], zn[k] - zn[m]) < min_spacing * (1 - 1e-9)
-               for m in kept):
-            ok[k] = False
-        else:
-            kept.append(int(k))
+    ok[ok] = _greedy_spaced(xn[ok], zn[ok], min_spacing * (1 - 1e-9))
     return xn, zn, ok
+
+
+def _greedy_spaced(x, z, spacing):
+    """Which points to keep, in order, so that each kept one is >= spacing from those before.
+
+    The points kept so far are binned in square cells of side ``spacing``, so each point is
+    compared with the kept points of its 3 x 3 cells only: O(n), where comparing with every
+    kept point was O(n^2) (minutes for a few 10^4 points pushed off a wall).
+    """
+    keep = np.zeros(x.size, dtype=bool)
+    if spacing <= 0.0:
+        keep[:] = True
+        return keep
+    cells: dict[tuple[int, int], list[int]] = {}
+    xs, zs = x.tolist(), z.tolist()
+    for k in range(len(xs)):
+        ci, cj = math.floor(xs[k] / spacing), math.floor(zs[k] / spacing)
+        near = (m for di in (-1, 0, 1) for dj in (-1, 0, 1)
+                for m in cells.get((ci + di, cj + dj), ()))
+        if any(math.hypot(xs[k] - xs[m], zs[k] - zs[m]) < spacing for m in near):
+            continue
+        keep[k] = True
+        cells.setdefault((ci, cj), []).append(k)
+    return keep
 
 
 def hydrostatic_density(z, water_level, rest_density, sound_speed, gravity):
