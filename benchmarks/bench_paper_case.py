@@ -1,0 +1,118 @@
+"""The paper's case at the paper's resolution, run for a short time: measured cost, projected run.
+
+Issue #7 asks for the paper's case (dx = 3.97 mm, 40 s) to project at <= 5 h on this machine.
+The README's projection was made from the still-tank benchmark's ns per particle-step; this
+script measures the breakwater itself at that resolution: the scene of a workflow case (paddle
+with absorption, gauges, wall probes and force panel at 1 kHz, output file), built and run with
+``FlumeRun`` from t = 0 for --time simulated seconds, first once to compile (or load the cache),
+then --repeats times. It prints the set-up (scene, particles, solver construction), the steps,
+their mean time step, the cost (wall s, ns per particle-step, core-ns per interaction), the peak
+memory, and the projection to --end-time with the mean time step of the run times --dt-ratio
+(the mean time step of a whole run over that of its first --time seconds: the time step shrinks
+once the waves reach the wall; ``sphflume`` run summaries give both).
+
+Usage: python benchmarks/bench_paper_case.py [--dx 0.00397] [--d 0.326] [--H 0.12]
+       [--time 0.02] [--threads 2] [--numerics default|fast] [--dt-ratio 1.0] [--repeats 2]
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import resource
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+import numba
+
+from sphflume.flume.run import FlumeRun
+from sphflume.scene import write_scene
+from sphflume.scene.breakwater import composite_breakwater
+
+#: config/fast.yaml's numerics
+FAST = {"integrator": "verlet", "cfl": 0.3, "pair_precision": "float32"}
+
+
+def peak_rss_mb() -> float:
+    """Peak resident memory of this process so far, MB (Linux reports KiB)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def one_run(path: Path, out: Path, threads: int) -> dict:
+    t0 = time.perf_counter()
+    job = FlumeRun(path, out, threads=threads, progress=False)
+    setup = time.perf_counter() - t0
+    job.run()
+    wall = time.perf_counter() - t0
+    s = job.solver
+    pairs = float(sum(job.pair_samples) / len(job.pair_samples)) if job.pair_samples \
+        else float(s.neighbour_pairs())
+    steps = s.stats.steps
+    return {"setup": setup, "wall": wall, "solver": s.stats.compute_seconds, "steps": steps,
+            "n": s.n, "pairs": pairs, "mean_dt": s.time / steps}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dx", type=float, default=0.00397)
+    ap.add_argument("--d", type=float, default=0.326)
+    ap.add_argument("--H", type=float, default=0.12)
+    ap.add_argument("--time", type=float, default=0.02, help="simulated seconds per run")
+    ap.add_argument("--end-time", type=float, default=40.0, help="run length projected to, s")
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--numerics", choices=["default", "fast"], default="fast")
+    ap.add_argument("--dt-ratio", type=float, default=1.0,
+                    help="mean time step of a whole run over that of its first seconds")
+    ap.add_argument("--repeats", type=int, default=2)
+    args = ap.parse_args(argv)
+    numba.set_num_threads(args.threads)
+    rss_before = peak_rss_mb()
+    t0 = time.perf_counter()
+    scene = composite_breakwater(d=args.d, H=args.H, T=1.3, dx=args.dx, end_time=args.time,
+                                 warn=False)
+    scene = dataclasses.replace(scene, physics=dataclasses.replace(scene.physics, settle_time=0.0))
+    if args.numerics == "fast":
+        scene = dataclasses.replace(scene, numerics=dataclasses.replace(scene.numerics, **FAST))
+    scene_s = time.perf_counter() - t0
+    with tempfile.TemporaryDirectory() as tmp:
+        path = write_scene(scene, Path(tmp) / "scene.yaml")
+        t0 = time.perf_counter()
+        one_run(path, Path(tmp) / "warm.nc", args.threads)  # compile or load the cache
+        first_wall = time.perf_counter() - t0
+        runs = [one_run(path, Path(tmp) / f"r{k}.nc", args.threads) for k in range(args.repeats)]
+    n, steps = runs[0]["n"], runs[0]["steps"]
+    pairs = runs[0]["pairs"]
+    wall = statistics.median(r["wall"] for r in runs)
+    solver = statistics.median(r["solver"] for r in runs)
+    setup = statistics.median(r["setup"] for r in runs)
+    mean_dt = runs[0]["mean_dt"]
+    loop = wall - setup
+    ns_ps = 1e9 * loop / (n * steps)
+    core_ns = 1e9 * solver * args.threads / (2.0 * pairs * steps) \
+        if scene.numerics.integrator == "predictor_corrector" \
+        else 1e9 * solver * args.threads / (pairs * steps)
+    steps_total = args.end_time / (mean_dt * args.dt_ratio)
+    hours = steps_total * n * ns_ps * 1e-9 / 3600.0
+    rss = peak_rss_mb()
+    per_particle = (rss - rss_before) * 1024 * 1024 / n
+    print(f"breakwater d = {args.d:g} m, H = {args.H:g} m, dx = {args.dx:g} m, numerics "
+          f"{args.numerics} ({scene.numerics.integrator}, CFL {scene.numerics.cfl:g}, "
+          f"{scene.numerics.pair_precision}), threads {args.threads}")
+    print(f"  scene built in {scene_s:.1f} s; {n} fluid particles, {pairs / n:.1f} neighbours "
+          f"each; first run (compile or cache load included) {first_wall:.1f} s, set-up of a "
+          f"run {setup:.1f} s")
+    print(f"  {steps} steps to {args.time:g} s (mean dt {mean_dt:.3e} s); medians of "
+          f"{args.repeats}: whole run {wall:.2f} s, its loop {loop:.2f} s, the solver in it "
+          f"{solver:.2f} s")
+    print(f"  {ns_ps:.0f} ns per particle-step (the loop: solver, paddle, probes, output), "
+          f"{core_ns:.1f} core-ns per interaction (solver); peak memory {rss:.0f} MB, "
+          f"{per_particle:.0f} B per fluid particle above the {rss_before:.0f} MB of the "
+          f"interpreter and libraries (the compile run included)")
+    print(f"  projected to {args.end_time:g} s at dt x {args.dt_ratio:g}: {steps_total:.3g} "
+          f"steps, {steps_total * n:.3g} particle-steps, {hours:.1f} h on {args.threads} "
+          f"thread(s)")
+
+
+if __name__ == "__main__":
+    main()
