@@ -221,6 +221,50 @@ def test_corner_terms_balance_a_lattice_at_rest_round_a_block():
     assert worst[True][0] < 0.01 and worst[True][1] < 1.0
 
 
+def test_walls_do_not_pull_a_drop_into_tension():
+    """A lone drop leaving a convex corner along the top face's line reads as receding from
+    the other face's ghosts (a drop thrown over a caisson crest lost 5 % of its density per
+    step there, went into tension and out of the density range); one leaving a face reads as
+    receding from it. The walls' continuity must not take a drop below the rest density, but
+    still compresses one that approaches, expands one above rest density, and acts both ways
+    on a particle with water round it (the water on a submerged berm edge and in the concave
+    corners at the paddle's foot and the wall's toe needs it)."""
+    from sphflume.sph.solver import Solver, SolverParams
+
+    hw, hh = 0.1, 0.05
+    walls = closed_wall([[0, -hh], [hw, -hh], [hw, hh], [-hw, hh], [-hw, -hh], [0, -hh]],
+                        0.5 * DX, "right")
+    prm = SolverParams(dx=DX, still_water_depth=0.4, still_water_level=1.0, sps=False,
+                       shepard_every=0, wall_corner_terms=True)
+    rho0 = prm.rest_density
+    diagonal, in_front = (hw + 0.3 * DX, hh + 0.3 * DX), (hw + 0.3 * DX, hh - 0.6 * DX)
+
+    def wall_rate(position, density, speed, quadrants=0):
+        xa, za = [position[0]], [position[1]]
+        if quadrants:  # the lattice round it outside the block: 3 quadrants or the one beyond
+            for i in range(-4, 5):
+                for k in range(-4, 5):
+                    if (i, k) != (0, 0) and ((i >= 0 and k >= 0) or (
+                            quadrants == 3 and (i >= 0 or k >= 0))):
+                        xa.append(position[0] + i * DX)
+                        za.append(position[1] + k * DX)
+        m = len(xa)
+        s = Solver(prm, np.array(xa), np.array(za), np.full(m, density),
+                   np.full(m, rho0 * DX * DX), walls, (-0.3, 0.3, -0.3, 0.3),
+                   fluid_u=np.full(m, speed), fluid_w=np.zeros(m))
+        a = int(np.argmin(np.hypot(s.x[:m] - position[0], s.z[:m] - position[1])))
+        return float(s.drho_dt[a])  # moving as one, the fluid pairs add (almost) nothing
+
+    assert wall_rate(diagonal, rho0, 2.5) == 0.0  # kg/m^3/s; without the limit -3.2e4
+    assert wall_rate(in_front, rho0, 2.5) == 0.0
+    assert wall_rate(diagonal, 1.01 * rho0, 2.5) < -1000.0
+    assert wall_rate(in_front, 1.01 * rho0, 2.5) < -100.0
+    assert wall_rate(diagonal, rho0, -2.5) > 1000.0
+    assert wall_rate(diagonal, rho0, 2.5, quadrants=3) < -1000.0
+    # a quarter of a kernel's water (as in a concave corner) is water, not a drop
+    assert wall_rate(diagonal, rho0, 2.5, quadrants=1) < -1000.0
+
+
 def test_armour_blocks_lie_on_the_mound():
     scene = composite_breakwater(0.326, 0.12, 1.3, 0.02, end_time=2.0, warn=False,
                                  armour={"n_slope": 3, "n_berm": 1})

@@ -67,6 +67,8 @@ from sphflume.sph.neighbours import row_span
 #: smallest det(M_a) for which the kernel gradient correction is applied (full support: 1;
 #: a particle on a flat wall or free surface about 0.5; at a corner about 0.25)
 CORRECTION_MIN_DET = 0.15
+#: trace of the fluid part of M_a below which fluid_wall_forces treats a particle as a drop
+SPARSE_TRACE = 0.4
 #: smallest det(M_a) for which the density gradient of the renormalised diffusion is
 #: renormalised (a particle in a 90-degree corner of fluid, walled or free: about 0.12; a
 #: splash of a few particles: near 0)
@@ -484,6 +486,18 @@ def fluid_wall_forces(
        shorter than 2h are approximate where psi < 0.
     3. Wall viscosity: the Morris term with the wall particle's velocity, mass ``wall_mass``
        and density rho0.
+    4. Drops: the wall terms' continuity (2 and 2b together) does not take a sparse particle
+       (a drop or a jet a particle or two thick: trace M_a < SPARSE_TRACE = 0.4, M_a the fluid
+       part of the correction matrix; 2 in full water, 1.26 beside a flat wall or at the free
+       surface, 0.77 in a 90-degree concave corner of still water) below the rest density. The ghosts mirror water
+       where a drop has air: a lone drop thrown over a caisson crest at 2.6 m/s read as
+       receding from the rear face's ghosts at its convex corner, lost 5 % of its density per
+       step, went into tension (ghost pull, barrier push) and out of the density range. Only
+       for sparse particles: without the diagonal corner continuity the still flume's wall
+       force rose from +3 % to +13 %, and limited for every particle at or below rest
+       density, particles at the submerged berm edge of an impact case left the density range
+       both ways; with trace M_a < 1, so did the water in the concave corners at the paddle's
+       foot and the wall's toe (dx = 14 mm, 7 s).
     Then the kernel gradient correction M_a^-1 is applied to the pressure term (when
     ``correct_pressure`` and det M_a > CORRECTION_MIN_DET) and gravity added. With
     ``surface_ref`` > 0 (= Lambda(dx/2)) M_a is first blended towards the identity by
@@ -509,6 +523,9 @@ def fluid_wall_forces(
         cz = min(max(int(math.floor((za - z_min) * inv_cell)), 0), nz - 1)
         eps_p = abs(p[a]) / (rest_density * gravity * still_water_depth)
         ghost_p = 2.0 * p[a] / rhoa
+        # a drop or a jet a particle or two thick (trace M_a = 2 in full water, 1.26 beside a
+        # flat wall or at the surface, 0.77 in a 90-degree concave corner, 0 alone)
+        sparse = m_xx[a] + m_zz[a] < SPARSE_TRACE
         s_ax = 0.0
         s_az = 0.0
         s_px = pax[a]
@@ -568,7 +585,8 @@ def fluid_wall_forces(
                     xi_e = rx * wex[j] + rz * wez[j]
                     lam = wall_end_integral(psi, xi_e, h, end_table)
                     if psi > 0.0:
-                        if xi_e < 0.0:  # less what the segment's windows already gave
+                        if xi_e < 0.0:
+                            # in front of the segment: less what its windows already gave
                             full = wall_line_integral(psi, h, ghost_table)
                             if xi_e <= -end_spacing:
                                 lam -= full
@@ -606,6 +624,8 @@ def fluid_wall_forces(
                 s_pz = cpz
         ax[a] += s_ax + s_px
         az[a] += s_az + s_pz - gravity
+        if sparse and s_drho < 0.0 and rhoa <= rest_density:
+            s_drho = 0.0  # the walls do not put a drop into tension
         drho_dt[a] += s_drho
         near_wall[a] = near
 
