@@ -45,7 +45,8 @@ def fluid_rates(kernel, solver, xsph_epsilon=0.5, precision=np.float64):
     else:  # the hydrostatic diffusion form (no lagged gradients in, no raw sums out)
         unused = np.zeros(solver.n)
         kernel(*head, False, unused, unused, *out.values(), unused, unused,
-               np.empty(0, dtype=precision), np.ones(g.n_cells, dtype=np.uint8))
+               np.empty(0, dtype=precision), np.ones(g.n_cells, dtype=np.uint8),
+               numba.get_num_threads())
     return out
 
 
@@ -101,3 +102,27 @@ def test_every_pair_within_the_support_is_met_once(perturbed_tank):
     assert interior.sum() > 50
     trace = out["m_xx"][:n][interior] + out["m_zz"][:n][interior]
     np.testing.assert_allclose(trace, 2.0, rtol=0.05)
+
+
+def test_pair_loop_strips_are_shared_by_particles_not_by_length():
+    """The strips of one colour go to the threads in contiguous runs of about equal particle
+    counts: a flume whose second half is mostly empty (the mound, the basin behind the wall)
+    must not leave one thread with most of the water."""
+    from sphflume.sph.equations import STRIP_CELLS, _balanced_strips
+
+    nx, nz = 40, 3
+    per_column = np.where(np.arange(nx) < 24, 10, 1)  # water, then an almost empty end
+    counts = np.tile(per_column, nz)  # cells row-major: cz * nx + cx
+    cell_start = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    n_strips = (nx + STRIP_CELLS - 1) // STRIP_CELLS
+    for colour in range(2):
+        n_colour = (n_strips - colour + 1) // 2
+        strip_particles = np.array([
+            nz * per_column[(2 * s + colour) * STRIP_CELLS:(2 * s + colour + 1) * STRIP_CELLS].sum()
+            for s in range(n_colour)])
+        for threads in (1, 2, 3):
+            first = np.empty(threads + 1, dtype=np.int64)
+            _balanced_strips(cell_start, nx, nz, colour, n_colour, first)
+            assert first[0] == 0 and first[-1] == n_colour and np.all(np.diff(first) >= 0)
+            shares = [strip_particles[first[t]:first[t + 1]].sum() for t in range(threads)]
+            assert max(shares) - strip_particles.sum() / threads <= strip_particles.max()

@@ -111,6 +111,33 @@ def _later_cells(cell_start, cx, cz, nx, nz):
 STRIP_CELLS = 2
 
 
+@njit(cache=True)
+def _balanced_strips(cell_start, nx, nz, colour, n_colour, first_strip):
+    """Contiguous runs of the pair loop's strips of one colour, one per thread, with about
+    the same number of particles each: thread t takes strips first_strip[t] ..
+    first_strip[t + 1] - 1 (len(first_strip) = threads + 1). An even split of the strips
+    would give one thread the water in front of the paddle and the other the mound and the
+    empty basin behind the wall (at the paper's dx 58 % of the particles to the first)."""
+    n_threads = first_strip.shape[0] - 1
+    counts = np.zeros(n_colour, dtype=np.int64)
+    for s in range(n_colour):
+        cx_lo = (2 * s + colour) * STRIP_CELLS
+        cx_hi = min(cx_lo + STRIP_CELLS, nx)
+        for cz in range(nz):
+            counts[s] += cell_start[cz * nx + cx_hi] - cell_start[cz * nx + cx_lo]
+    total = counts.sum()
+    first_strip[0] = 0
+    s = 0
+    seen = 0
+    for t in range(1, n_threads):
+        share = (total * t) // n_threads
+        while s < n_colour and seen + counts[s] <= share:
+            seen += counts[s]
+            s += 1
+        first_strip[t] = s
+    first_strip[n_threads] = n_colour
+
+
 @njit(cache=True, parallel=True, fastmath=True)
 def fluid_fluid_rates(
     n, x, z, u, w, rho, c, mass, p_over_rho2, volume, txx_r2, txz_r2, tzz_r2,
@@ -120,7 +147,7 @@ def fluid_fluid_rates(
     diffusion_gradient_x, diffusion_gradient_z,
     drho_dt, ax, az, pax, paz, m_xx_out, m_xz_out, m_zz_out, gamma_x, gamma_z,
     dudx, dudz, dwdx, dwdz, xsph_u, xsph_w, visc_max, raw_grad_x, raw_grad_z, precision,
-    sps_cells,
+    sps_cells, n_threads,
 ):
     """Fluid-fluid rates for the first n (active, cell-sorted) fluid particles.
 
@@ -149,7 +176,9 @@ def fluid_fluid_rates(
     kernel evaluations of a gather loop): a particle of cell (cx, cz) meets the later particles
     of its own cell, cell cx+1 of its row and cells cx-1..cx+1 of the next row. Threads own
     vertical strips of STRIP_CELLS cells; strips of even index run in parallel, then the odd
-    ones, so that no two threads ever add to the same particle.
+    ones, so that no two threads ever add to the same particle; each of the ``n_threads``
+    threads (numba.get_num_threads() of the caller) takes a contiguous run of a colour's
+    strips holding about the same number of particles (_balanced_strips).
     """
     real = precision.dtype.type
     support2 = 4.0 * h * h
@@ -204,204 +233,208 @@ def fluid_fluid_rates(
             row_end, up_start, up_end = _later_cells(cell_start, cx, cz, nx, nz)
             count = row_end - cell_start[cz * nx + cx] + up_end - up_start
             max_candidates = max(max_candidates, count)
+    first_strip = np.empty(n_threads + 1, dtype=np.int64)
     for colour in range(2):
-        for s in prange((n_strips - colour + 1) // 2):
+        n_colour = (n_strips - colour + 1) // 2
+        _balanced_strips(cell_start, nx, nz, colour, n_colour, first_strip)
+        for t in prange(n_threads):
             close = np.empty(max_candidates, dtype=np.uint64)
-            cx_lo = (2 * s + colour) * STRIP_CELLS
-            cx_hi = min(cx_lo + STRIP_CELLS, nx)
-            for cz in range(nz):
-                row = cz * nx
-                for cx in range(cx_lo, cx_hi):
-                    row_end, up_start, up_end = _later_cells(cell_start, cx, cz, nx, nz)
-                    # SPS terms only for pairs met from a cell of the (grown) SPS region
-                    cell_sps = want_gradients and sps_cells[row + cx] != 0
-                    for a in range(cell_start[row + cx], cell_start[row + cx + 1]):
-                        xa = pos[a, 0]
-                        za = pos[a, 1]
-                        ua = inp[a, 0]
-                        wa = inp[a, 1]
-                        rhoa = inp[a, 2]
-                        ca = inp[a, 3]
-                        ma = inp[a, 4]
-                        vola = inp[a, 6]
-                        pa_term = inp[a, 5]
-                        txx_a = inp[a, 7]
-                        txz_a = inp[a, 8]
-                        tzz_a = inp[a, 9]
-                        # a's own sums start from what earlier particles (as b) added
-                        s_drho = acc[a, 0]
-                        s_ax = acc[a, 1]
-                        s_az = acc[a, 2]
-                        s_px = acc[a, 3]
-                        s_pz = acc[a, 4]
-                        s_mxx = acc[a, 5]
-                        s_mxz = acc[a, 6]
-                        s_mzz = acc[a, 7]
-                        vmax = acc[a, 8]
-                        g_uxx = acc[a, 9]
-                        g_uxz = acc[a, 10]
-                        g_wzx = acc[a, 11]
-                        g_wzz = acc[a, 12]
-                        s_gmx = acc[a, 13]
-                        s_gmz = acc[a, 14]
-                        s_xu = zero
-                        s_xw = zero
-                        if xsph_epsilon > 0.0:
-                            s_xu = acc[a, 15]
-                            s_xw = acc[a, 16]
-                        s_grx = zero
-                        s_grz = zero
-                        grx_a = zero
-                        grz_a = zero
-                        if renormalized:
-                            s_grx = acc[a, col_grad]
-                            s_grz = acc[a, col_grad + 1]
-                            grx_a = inp[a, 10]
-                            grz_a = inp[a, 11]
-                        # pairs (a, b): b after a in its row range, then b in the next row;
-                        # first the list of those within 2h (no branch: a candidate is
-                        # written, and kept by advancing the count), then the pairs. Indices
-                        # are unsigned: Numba then skips the negative-index wraparound of each
-                        # of the ~30 array accesses per pair (1.15-1.2x faster, same result)
-                        n_close = 0
-                        for part in range(2):
-                            b_start, b_end = (a + 1, row_end) if part == 0 else (up_start, up_end)
-                            for b in range(np.uint64(b_start), np.uint64(b_end)):
-                                rx = xa - pos[b, 0]
-                                rz = za - pos[b, 1]
-                                close[n_close] = b
-                                n_close += rx * rx + rz * rz < support2
-                        for k in range(n_close):
-                            b = close[k]
-                            rx64 = xa - pos[b, 0]
-                            rz64 = za - pos[b, 1]
-                            rx = real(rx64)
-                            rz = real(rz64)
-                            r2 = real(rx64 * rx64 + rz64 * rz64)
-                            inv_r = one / math.sqrt(r2)
-                            f = grad_coef * (half_inv_h - inv_r)
-                            gx = f * rx
-                            gz = f * rz
-                            vx = ua - inp[b, 0]
-                            vz = wa - inp[b, 1]
-                            mb = inp[b, 4]
-                            rho_sum = two_offset + (rhoa + inp[b, 2])
-                            volb = inp[b, 6]
-                            # continuity: v_ab . grad_a W is the same seen from b
-                            vdotg = vx * gx + vz * gz
-                            drho = vdotg
-                            # pressure gradient (symmetric form), correction matrices M_a, M_b
-                            pab = pa_term + inp[b, 5]
-                            s_px -= mb * pab * gx
-                            s_pz -= mb * pab * gz
-                            acc[b, 3] += ma * pab * gx
-                            acc[b, 4] += ma * pab * gz
-                            frr_xx = f * rx * rx
-                            frr_xz = f * rx * rz
-                            frr_zz = f * rz * rz
-                            s_mxx -= volb * frr_xx
-                            s_mxz -= volb * frr_xz
-                            s_mzz -= volb * frr_zz
-                            acc[b, 5] -= vola * frr_xx
-                            acc[b, 6] -= vola * frr_xz
-                            acc[b, 7] -= vola * frr_zz
-                            s_gmx += volb * gx
-                            s_gmz += volb * gz
-                            acc[b, 13] -= vola * gx
-                            acc[b, 14] -= vola * gz
-                            # Morris laminar viscosity (v_ab antisymmetric)
-                            vr = vx * rx + vz * rz
-                            denom = r2 + eta2
-                            inv_dr = one / (denom * rho_sum)
-                            lam = four_nu * (f * r2) * inv_dr
-                            fx = lam * vx
-                            fz = lam * vz
-                            mu = h_r * vr * rho_sum * inv_dr
-                            amu = abs(mu)
-                            vmax = max(vmax, amu)
-                            acc[b, 8] = max(acc[b, 8], amu)
-                            if artificial_alpha > 0.0:
-                                # Monaghan (1992): Pi_ab = -alpha c_ab mu_ab / rho_ab for
-                                # approaching pairs (vr < 0), 0 otherwise; written without a
-                                # branch (its sign is random from pair to pair)
-                                pi_ab = -alpha * (ca + inp[b, 3]) * min(mu, zero) \
-                                    * denom * inv_dr
-                                fx -= pi_ab * gx
-                                fz -= pi_ab * gz
-                            if cell_sps:
-                                # SPS stress divergence with the stresses of the previous stage
-                                sxx = txx_a + inp[b, 7]
-                                sxz = txz_a + inp[b, 8]
-                                szz = tzz_a + inp[b, 9]
-                                fx += sxx * gx + sxz * gz
-                                fz += sxz * gx + szz * gz
-                                gvxx = vx * gx
-                                gvxz = vx * gz
-                                gvzx = vz * gx
-                                gvzz = vz * gz
-                                g_uxx -= volb * gvxx
-                                g_uxz -= volb * gvxz
-                                g_wzx -= volb * gvzx
-                                g_wzz -= volb * gvzz
-                                acc[b, 9] -= vola * gvxx
-                                acc[b, 10] -= vola * gvxz
-                                acc[b, 11] -= vola * gvzx
-                                acc[b, 12] -= vola * gvzz
-                            s_ax += mb * fx
-                            s_az += mb * fz
-                            acc[b, 1] -= ma * fx
-                            acc[b, 2] -= ma * fz
-                            if diffusion_delta > 0.0:
-                                # delta-SPH, hydrostatic part removed (antisymmetric in a, b;
-                                # r^2 + eta^2 in the denominator: bounded for close pairs)
-                                if renormalized:
-                                    # Antuono et al. (2010): less the linear part, from the
-                                    # renormalised gradients less the hydrostatic one
-                                    # (renormalised_density_gradient; zero for any linear
-                                    # field)
-                                    drho_ab = inp[b, 2] - rhoa
-                                    drho_dyn = drho_ab - hydrostatic_gradient * rz + real(0.5) * (
-                                        (grx_a + inp[b, 10]) * rx + (grz_a + inp[b, 11]) * rz)
-                                    s_grx += volb * drho_ab * gx
-                                    s_grz += volb * drho_ab * gz
-                                    acc[b, col_grad] += vola * drho_ab * gx
-                                    acc[b, col_grad + 1] += vola * drho_ab * gz
-                                else:
-                                    drho_dyn = inp[b, 2] - rhoa - hydrostatic_gradient * rz
-                                diff = diffusion_coef * f * drho_dyn * r2 / denom
-                                s_drho += mb * drho - volb * diff
-                                acc[b, 0] += ma * drho + vola * diff
-                            else:
-                                s_drho += mb * drho
-                                acc[b, 0] += ma * drho
+            for s in range(first_strip[t], first_strip[t + 1]):
+                cx_lo = (2 * s + colour) * STRIP_CELLS
+                cx_hi = min(cx_lo + STRIP_CELLS, nx)
+                for cz in range(nz):
+                    row = cz * nx
+                    for cx in range(cx_lo, cx_hi):
+                        row_end, up_start, up_end = _later_cells(cell_start, cx, cz, nx, nz)
+                        # SPS terms only for pairs met from a cell of the (grown) SPS region
+                        cell_sps = want_gradients and sps_cells[row + cx] != 0
+                        for a in range(cell_start[row + cx], cell_start[row + cx + 1]):
+                            xa = pos[a, 0]
+                            za = pos[a, 1]
+                            ua = inp[a, 0]
+                            wa = inp[a, 1]
+                            rhoa = inp[a, 2]
+                            ca = inp[a, 3]
+                            ma = inp[a, 4]
+                            vola = inp[a, 6]
+                            pa_term = inp[a, 5]
+                            txx_a = inp[a, 7]
+                            txz_a = inp[a, 8]
+                            tzz_a = inp[a, 9]
+                            # a's own sums start from what earlier particles (as b) added
+                            s_drho = acc[a, 0]
+                            s_ax = acc[a, 1]
+                            s_az = acc[a, 2]
+                            s_px = acc[a, 3]
+                            s_pz = acc[a, 4]
+                            s_mxx = acc[a, 5]
+                            s_mxz = acc[a, 6]
+                            s_mzz = acc[a, 7]
+                            vmax = acc[a, 8]
+                            g_uxx = acc[a, 9]
+                            g_uxz = acc[a, 10]
+                            g_wzx = acc[a, 11]
+                            g_wzz = acc[a, 12]
+                            s_gmx = acc[a, 13]
+                            s_gmz = acc[a, 14]
+                            s_xu = zero
+                            s_xw = zero
                             if xsph_epsilon > 0.0:
-                                q = math.sqrt(r2) / h_r
-                                wab = real(2.0) * w_coef * (real(0.25) * q * q - q + one) / rho_sum
-                                s_xu -= epsilon * mb * wab * vx
-                                s_xw -= epsilon * mb * wab * vz
-                                acc[b, 15] += epsilon * ma * wab * vx
-                                acc[b, 16] += epsilon * ma * wab * vz
-                        acc[a, 0] = s_drho
-                        acc[a, 1] = s_ax
-                        acc[a, 2] = s_az
-                        acc[a, 3] = s_px
-                        acc[a, 4] = s_pz
-                        acc[a, 5] = s_mxx
-                        acc[a, 6] = s_mxz
-                        acc[a, 7] = s_mzz
-                        acc[a, 8] = vmax
-                        acc[a, 9] = g_uxx
-                        acc[a, 10] = g_uxz
-                        acc[a, 11] = g_wzx
-                        acc[a, 12] = g_wzz
-                        acc[a, 13] = s_gmx
-                        acc[a, 14] = s_gmz
-                        if xsph_epsilon > 0.0:
-                            acc[a, 15] = s_xu
-                            acc[a, 16] = s_xw
-                        if renormalized:
-                            acc[a, col_grad] = s_grx
-                            acc[a, col_grad + 1] = s_grz
+                                s_xu = acc[a, 15]
+                                s_xw = acc[a, 16]
+                            s_grx = zero
+                            s_grz = zero
+                            grx_a = zero
+                            grz_a = zero
+                            if renormalized:
+                                s_grx = acc[a, col_grad]
+                                s_grz = acc[a, col_grad + 1]
+                                grx_a = inp[a, 10]
+                                grz_a = inp[a, 11]
+                            # pairs (a, b): b after a in its row range, then b in the next row;
+                            # first the list of those within 2h (no branch: a candidate is
+                            # written, and kept by advancing the count), then the pairs. Indices
+                            # are unsigned: Numba then skips the negative-index wraparound of each
+                            # of the ~30 array accesses per pair (1.15-1.2x faster, same result)
+                            n_close = 0
+                            for part in range(2):
+                                b_start, b_end = (a + 1, row_end) if part == 0 else (up_start, up_end)
+                                for b in range(np.uint64(b_start), np.uint64(b_end)):
+                                    rx = xa - pos[b, 0]
+                                    rz = za - pos[b, 1]
+                                    close[n_close] = b
+                                    n_close += rx * rx + rz * rz < support2
+                            for k in range(n_close):
+                                b = close[k]
+                                rx64 = xa - pos[b, 0]
+                                rz64 = za - pos[b, 1]
+                                rx = real(rx64)
+                                rz = real(rz64)
+                                r2 = real(rx64 * rx64 + rz64 * rz64)
+                                inv_r = one / math.sqrt(r2)
+                                f = grad_coef * (half_inv_h - inv_r)
+                                gx = f * rx
+                                gz = f * rz
+                                vx = ua - inp[b, 0]
+                                vz = wa - inp[b, 1]
+                                mb = inp[b, 4]
+                                rho_sum = two_offset + (rhoa + inp[b, 2])
+                                volb = inp[b, 6]
+                                # continuity: v_ab . grad_a W is the same seen from b
+                                vdotg = vx * gx + vz * gz
+                                drho = vdotg
+                                # pressure gradient (symmetric form), correction matrices M_a, M_b
+                                pab = pa_term + inp[b, 5]
+                                s_px -= mb * pab * gx
+                                s_pz -= mb * pab * gz
+                                acc[b, 3] += ma * pab * gx
+                                acc[b, 4] += ma * pab * gz
+                                frr_xx = f * rx * rx
+                                frr_xz = f * rx * rz
+                                frr_zz = f * rz * rz
+                                s_mxx -= volb * frr_xx
+                                s_mxz -= volb * frr_xz
+                                s_mzz -= volb * frr_zz
+                                acc[b, 5] -= vola * frr_xx
+                                acc[b, 6] -= vola * frr_xz
+                                acc[b, 7] -= vola * frr_zz
+                                s_gmx += volb * gx
+                                s_gmz += volb * gz
+                                acc[b, 13] -= vola * gx
+                                acc[b, 14] -= vola * gz
+                                # Morris laminar viscosity (v_ab antisymmetric)
+                                vr = vx * rx + vz * rz
+                                denom = r2 + eta2
+                                inv_dr = one / (denom * rho_sum)
+                                lam = four_nu * (f * r2) * inv_dr
+                                fx = lam * vx
+                                fz = lam * vz
+                                mu = h_r * vr * rho_sum * inv_dr
+                                amu = abs(mu)
+                                vmax = max(vmax, amu)
+                                acc[b, 8] = max(acc[b, 8], amu)
+                                if artificial_alpha > 0.0:
+                                    # Monaghan (1992): Pi_ab = -alpha c_ab mu_ab / rho_ab for
+                                    # approaching pairs (vr < 0), 0 otherwise; written without a
+                                    # branch (its sign is random from pair to pair)
+                                    pi_ab = -alpha * (ca + inp[b, 3]) * min(mu, zero) \
+                                        * denom * inv_dr
+                                    fx -= pi_ab * gx
+                                    fz -= pi_ab * gz
+                                if cell_sps:
+                                    # SPS stress divergence with the stresses of the previous stage
+                                    sxx = txx_a + inp[b, 7]
+                                    sxz = txz_a + inp[b, 8]
+                                    szz = tzz_a + inp[b, 9]
+                                    fx += sxx * gx + sxz * gz
+                                    fz += sxz * gx + szz * gz
+                                    gvxx = vx * gx
+                                    gvxz = vx * gz
+                                    gvzx = vz * gx
+                                    gvzz = vz * gz
+                                    g_uxx -= volb * gvxx
+                                    g_uxz -= volb * gvxz
+                                    g_wzx -= volb * gvzx
+                                    g_wzz -= volb * gvzz
+                                    acc[b, 9] -= vola * gvxx
+                                    acc[b, 10] -= vola * gvxz
+                                    acc[b, 11] -= vola * gvzx
+                                    acc[b, 12] -= vola * gvzz
+                                s_ax += mb * fx
+                                s_az += mb * fz
+                                acc[b, 1] -= ma * fx
+                                acc[b, 2] -= ma * fz
+                                if diffusion_delta > 0.0:
+                                    # delta-SPH, hydrostatic part removed (antisymmetric in a, b;
+                                    # r^2 + eta^2 in the denominator: bounded for close pairs)
+                                    if renormalized:
+                                        # Antuono et al. (2010): less the linear part, from the
+                                        # renormalised gradients less the hydrostatic one
+                                        # (renormalised_density_gradient; zero for any linear
+                                        # field)
+                                        drho_ab = inp[b, 2] - rhoa
+                                        drho_dyn = drho_ab - hydrostatic_gradient * rz + real(0.5) * (
+                                            (grx_a + inp[b, 10]) * rx + (grz_a + inp[b, 11]) * rz)
+                                        s_grx += volb * drho_ab * gx
+                                        s_grz += volb * drho_ab * gz
+                                        acc[b, col_grad] += vola * drho_ab * gx
+                                        acc[b, col_grad + 1] += vola * drho_ab * gz
+                                    else:
+                                        drho_dyn = inp[b, 2] - rhoa - hydrostatic_gradient * rz
+                                    diff = diffusion_coef * f * drho_dyn * r2 / denom
+                                    s_drho += mb * drho - volb * diff
+                                    acc[b, 0] += ma * drho + vola * diff
+                                else:
+                                    s_drho += mb * drho
+                                    acc[b, 0] += ma * drho
+                                if xsph_epsilon > 0.0:
+                                    q = math.sqrt(r2) / h_r
+                                    wab = real(2.0) * w_coef * (real(0.25) * q * q - q + one) / rho_sum
+                                    s_xu -= epsilon * mb * wab * vx
+                                    s_xw -= epsilon * mb * wab * vz
+                                    acc[b, 15] += epsilon * ma * wab * vx
+                                    acc[b, 16] += epsilon * ma * wab * vz
+                            acc[a, 0] = s_drho
+                            acc[a, 1] = s_ax
+                            acc[a, 2] = s_az
+                            acc[a, 3] = s_px
+                            acc[a, 4] = s_pz
+                            acc[a, 5] = s_mxx
+                            acc[a, 6] = s_mxz
+                            acc[a, 7] = s_mzz
+                            acc[a, 8] = vmax
+                            acc[a, 9] = g_uxx
+                            acc[a, 10] = g_uxz
+                            acc[a, 11] = g_wzx
+                            acc[a, 12] = g_wzz
+                            acc[a, 13] = s_gmx
+                            acc[a, 14] = s_gmz
+                            if xsph_epsilon > 0.0:
+                                acc[a, 15] = s_xu
+                                acc[a, 16] = s_xw
+                            if renormalized:
+                                acc[a, col_grad] = s_grx
+                                acc[a, col_grad + 1] = s_grz
     for a in prange(n):
         drho_dt[a] = acc[a, 0]
         ax[a] = acc[a, 1]
@@ -489,10 +522,11 @@ def fluid_wall_forces(
     4. Drops: the wall terms' continuity (2 and 2b together) does not take a sparse particle
        (a drop or a jet a particle or two thick: trace M_a < SPARSE_TRACE = 0.4, M_a the fluid
        part of the correction matrix; 2 in full water, 1.26 beside a flat wall or at the free
-       surface, 0.77 in a 90-degree concave corner of still water) below the rest density. The ghosts mirror water
-       where a drop has air: a lone drop thrown over a caisson crest at 2.6 m/s read as
-       receding from the rear face's ghosts at its convex corner, lost 5 % of its density per
-       step, went into tension (ghost pull, barrier push) and out of the density range. Only
+       surface, 0.77 in a 90-degree concave corner of still water) below the rest density.
+       The ghosts mirror water where a drop has air: a lone drop thrown over a caisson crest
+       at 2.6 m/s read as receding from the rear face's ghosts at its convex corner, lost 5 %
+       of its density per step, went into tension (ghost pull, barrier push) and out of the
+       density range. Only
        for sparse particles: without the diagonal corner continuity the still flume's wall
        force rose from +3 % to +13 %, and limited for every particle at or below rest
        density, particles at the submerged berm edge of an impact case left the density range

@@ -437,7 +437,7 @@ class Solver:
             self.drho_dt, self.ax, self.az, self.pax, self.paz, self.m_xx, self.m_xz, self.m_zz,
             self.gamma_x, self.gamma_z, self.dudx, self.dudz, self.dwdx, self.dwdz,
             self.xsph_u, self.xsph_w, self.visc_max, self._raw_grad_x, self._raw_grad_z,
-            self._pair_precision, self._sps_cells)
+            self._pair_precision, self._sps_cells, numba.get_num_threads())
         if self._renormalized:  # the next stage's gradients (M_a is the fluid particles')
             equations.renormalised_density_gradient(
                 n, self._raw_grad_x, self._raw_grad_z, self.m_xx, self.m_xz, self.m_zz,
