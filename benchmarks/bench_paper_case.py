@@ -50,7 +50,7 @@ def one_run(path: Path, out: Path, threads: int) -> dict:
         else float(s.neighbour_pairs())
     steps = s.stats.steps
     return {"setup": setup, "wall": wall, "solver": s.stats.compute_seconds, "steps": steps,
-            "n": s.n, "pairs": pairs, "mean_dt": s.time / steps}
+            "n": s.n, "pairs": pairs, "mean_dt": s.time / steps, "stages": s.stages_per_step}
 
 
 def main(argv=None):
@@ -89,9 +89,7 @@ def main(argv=None):
     mean_dt = runs[0]["mean_dt"]
     loop = wall - setup
     ns_ps = 1e9 * loop / (n * steps)
-    core_ns = 1e9 * solver * args.threads / (2.0 * pairs * steps) \
-        if scene.numerics.integrator == "predictor_corrector" \
-        else 1e9 * solver * args.threads / (pairs * steps)
+    core_ns = 1e9 * solver * args.threads / (runs[0]["stages"] * pairs * steps)
     steps_total = args.end_time / (mean_dt * args.dt_ratio)
     hours = steps_total * n * ns_ps * 1e-9 / 3600.0
     rss = peak_rss_mb()

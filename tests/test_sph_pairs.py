@@ -112,17 +112,15 @@ def test_pair_loop_strips_are_shared_by_particles_not_by_length():
 
     nx, nz = 40, 3
     per_column = np.where(np.arange(nx) < 24, 10, 1)  # water, then an almost empty end
-    counts = np.tile(per_column, nz)  # cells row-major: cz * nx + cx
-    cell_start = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
     n_strips = (nx + STRIP_CELLS - 1) // STRIP_CELLS
     for colour in range(2):
         n_colour = (n_strips - colour + 1) // 2
-        strip_particles = np.array([
+        strip_particles = np.array([  # the particles of each strip of this colour
             nz * per_column[(2 * s + colour) * STRIP_CELLS:(2 * s + colour + 1) * STRIP_CELLS].sum()
             for s in range(n_colour)])
         for threads in (1, 2, 3):
             first = np.empty(threads + 1, dtype=np.int64)
-            _balanced_strips(cell_start, nx, nz, colour, n_colour, first)
+            _balanced_strips(strip_particles, first)
             assert first[0] == 0 and first[-1] == n_colour and np.all(np.diff(first) >= 0)
             shares = [strip_particles[first[t]:first[t + 1]].sum() for t in range(threads)]
             assert max(shares) - strip_particles.sum() / threads <= strip_particles.max()

@@ -112,27 +112,23 @@ STRIP_CELLS = 2
 
 
 @njit(cache=True)
-def _balanced_strips(cell_start, nx, nz, colour, n_colour, first_strip):
-    """Contiguous runs of the pair loop's strips of one colour, one per thread, with about
-    the same number of particles each: thread t takes strips first_strip[t] ..
-    first_strip[t + 1] - 1 (len(first_strip) = threads + 1). An even split of the strips
-    would give one thread the water in front of the paddle and the other the mound and the
-    empty basin behind the wall (at the paper's dx 58 % of the particles to the first)."""
+def _balanced_strips(strip_particles, first_strip):
+    """Contiguous runs of the pair loop's strips of one colour (``strip_particles``: the
+    particles of each), one per thread, with about the same number of particles each: thread
+    t takes strips first_strip[t] .. first_strip[t + 1] - 1 (len(first_strip) = threads + 1).
+    An even split of the strips would give one thread the water in front of the paddle and
+    the other the mound and the empty basin behind the wall (at the paper's dx 58 % of the
+    particles to the first)."""
     n_threads = first_strip.shape[0] - 1
-    counts = np.zeros(n_colour, dtype=np.int64)
-    for s in range(n_colour):
-        cx_lo = (2 * s + colour) * STRIP_CELLS
-        cx_hi = min(cx_lo + STRIP_CELLS, nx)
-        for cz in range(nz):
-            counts[s] += cell_start[cz * nx + cx_hi] - cell_start[cz * nx + cx_lo]
-    total = counts.sum()
+    n_colour = strip_particles.shape[0]
+    total = strip_particles.sum()
     first_strip[0] = 0
     s = 0
     seen = 0
     for t in range(1, n_threads):
         share = (total * t) // n_threads
-        while s < n_colour and seen + counts[s] <= share:
-            seen += counts[s]
+        while s < n_colour and seen + strip_particles[s] <= share:
+            seen += strip_particles[s]
             s += 1
         first_strip[t] = s
     first_strip[n_threads] = n_colour
@@ -158,7 +154,8 @@ def fluid_fluid_rates(
     want_gradients (for SPS) and the pair's cell is flagged in ``sps_cells`` (uint8 per cell:
     the SPS region grown by one cell, so that a particle inside it meets all its neighbours;
     elsewhere the gradients are partial and unused); the XSPH velocity correction when
-    xsph_epsilon > 0; and, for the time step of Monaghan & Kos (1999), visc_max[a] = max_b |h v_ab.r_ab / (r^2 + eta^2)|.
+    xsph_epsilon > 0; and, for the time step of Monaghan & Kos (1999),
+    visc_max[a] = max_b |h v_ab.r_ab / (r^2 + eta^2)|.
     With ``renormalized`` the density diffusion takes the linear part of rho_b - rho_a off
     with diffusion_gradient_x/z (renormalised_density_gradient of the previous stage) and the
     raw density-gradient sums sum_b V_b (rho_b - rho_a) grad_a W_ab go to raw_grad_x/z.
@@ -226,17 +223,20 @@ def fluid_fluid_rates(
             inp[a, 11] = diffusion_gradient_z[a]
     n_strips = (nx + STRIP_CELLS - 1) // STRIP_CELLS
     # most candidates a particle can have (own cell + next cell + 3 cells of the next row): the
-    # size of the per-strip list of a particle's neighbours within 2h
+    # size of the per-strip list of a particle's neighbours within 2h; and the particles of
+    # each strip, for the threads' shares
     max_candidates = 1
+    strip_particles = np.zeros(n_strips, dtype=np.int64)
     for cz in range(nz):
         for cx in range(nx):
             row_end, up_start, up_end = _later_cells(cell_start, cx, cz, nx, nz)
             count = row_end - cell_start[cz * nx + cx] + up_end - up_start
             max_candidates = max(max_candidates, count)
+            strip_particles[cx // STRIP_CELLS] += (cell_start[cz * nx + cx + 1]
+                                                   - cell_start[cz * nx + cx])
     first_strip = np.empty(n_threads + 1, dtype=np.int64)
     for colour in range(2):
-        n_colour = (n_strips - colour + 1) // 2
-        _balanced_strips(cell_start, nx, nz, colour, n_colour, first_strip)
+        _balanced_strips(strip_particles[colour::2], first_strip)
         for t in prange(n_threads):
             close = np.empty(max_candidates, dtype=np.uint64)
             for s in range(first_strip[t], first_strip[t + 1]):
@@ -526,12 +526,11 @@ def fluid_wall_forces(
        The ghosts mirror water where a drop has air: a lone drop thrown over a caisson crest
        at 2.6 m/s read as receding from the rear face's ghosts at its convex corner, lost 5 %
        of its density per step, went into tension (ghost pull, barrier push) and out of the
-       density range. Only
-       for sparse particles: without the diagonal corner continuity the still flume's wall
-       force rose from +3 % to +13 %, and limited for every particle at or below rest
-       density, particles at the submerged berm edge of an impact case left the density range
-       both ways; with trace M_a < 1, so did the water in the concave corners at the paddle's
-       foot and the wall's toe (dx = 14 mm, 7 s).
+       density range. Only for sparse particles: without the diagonal corner continuity the
+       still flume's wall force rose from +3 % to +13 %, and limited for every particle at or
+       below rest density, particles at the submerged berm edge of an impact case left the
+       density range both ways; with trace M_a < 1, so did the water in the concave corners
+       at the paddle's foot and the wall's toe (dx = 14 mm, 7 s).
     Then the kernel gradient correction M_a^-1 is applied to the pressure term (when
     ``correct_pressure`` and det M_a > CORRECTION_MIN_DET) and gravity added. With
     ``surface_ref`` > 0 (= Lambda(dx/2)) M_a is first blended towards the identity by
@@ -557,9 +556,6 @@ def fluid_wall_forces(
         cz = min(max(int(math.floor((za - z_min) * inv_cell)), 0), nz - 1)
         eps_p = abs(p[a]) / (rest_density * gravity * still_water_depth)
         ghost_p = 2.0 * p[a] / rhoa
-        # a drop or a jet a particle or two thick (trace M_a = 2 in full water, 1.26 beside a
-        # flat wall or at the surface, 0.77 in a 90-degree concave corner, 0 alone)
-        sparse = m_xx[a] + m_zz[a] < SPARSE_TRACE
         s_ax = 0.0
         s_az = 0.0
         s_px = pax[a]
@@ -619,8 +615,7 @@ def fluid_wall_forces(
                     xi_e = rx * wex[j] + rz * wez[j]
                     lam = wall_end_integral(psi, xi_e, h, end_table)
                     if psi > 0.0:
-                        if xi_e < 0.0:
-                            # in front of the segment: less what its windows already gave
+                        if xi_e < 0.0:  # less what the segment's windows already gave
                             full = wall_line_integral(psi, h, ghost_table)
                             if xi_e <= -end_spacing:
                                 lam -= full
@@ -658,8 +653,11 @@ def fluid_wall_forces(
                 s_pz = cpz
         ax[a] += s_ax + s_px
         az[a] += s_az + s_pz - gravity
-        if sparse and s_drho < 0.0 and rhoa <= rest_density:
-            s_drho = 0.0  # the walls do not put a drop into tension
+        # the walls do not put a drop (or a jet a particle or two thick) into tension: trace
+        # M_a = 2 in full water, 1.26 beside a flat wall or at the surface, 0.77 in a
+        # 90-degree concave corner, 0 alone
+        if s_drho < 0.0 and rhoa <= rest_density and m_xx[a] + m_zz[a] < SPARSE_TRACE:
+            s_drho = 0.0
         drho_dt[a] += s_drho
         near_wall[a] = near
 
