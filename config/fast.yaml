@@ -9,8 +9,12 @@
 # 2 cores instead of about 12 h. Rerun with the corner-aware walls (2026-12-22, README "Time step and
 # integrator"): the same at d = 0.326 m (H = 0.08, 0.14, 0.16 m); at the almost-dry toe (d = 0.186 m,
 # 25 mm) its two-wave maxima moved +26 / -31 % against the noise twin's +2 / -7 %, the incident height -4 %.
+# An Euler step every 10 steps (the scene default; SPHysics 2D's 40 let a thin layer on the
+# almost-dry berm, d = 0.206 m, flip its density every step until it left the density range:
+# sph/integrator.py).
 # Keys not given here keep the values of the other files.
 resolution:
   integrator: verlet
   cfl: 0.3
+  verlet_euler_every: 10
   pair_precision: float32

@@ -151,6 +151,24 @@ def test_physics_overrides_reach_every_scene_and_bad_ones_are_named():
     assert "physics.artificial_alpha: 2 is out of range" in text
 
 
+def test_resolution_numerics_reach_every_scene_and_bad_ones_are_named():
+    from sphflume.scene.breakwater import breakwater_from_config
+    from sphflume.study import ConfigError, validate_config
+
+    case = [{"id": "d0.326_H0.08", "d": 0.326, "H": 0.08}]
+    fast = {"integrator": "verlet", "cfl": 0.3, "verlet_euler_every": 20,
+            "pair_precision": "float32"}
+    config = validate_config({"cases": case, "resolution": fast})
+    numerics = breakwater_from_config(config, 0.326, 0.08, dx=0.04, warn=False).numerics
+    assert (numerics.integrator, numerics.cfl, numerics.verlet_euler_every,
+            numerics.pair_precision) == ("verlet", 0.3, 20, "float32")
+    plain = breakwater_from_config(validate_config({"cases": case}), 0.326, 0.08, dx=0.04,
+                                   warn=False).numerics
+    assert (plain.integrator, plain.cfl) == ("predictor_corrector", 0.2)
+    with pytest.raises(ConfigError, match=r"resolution.verlet_euler_every: 0 is"):
+        validate_config({"cases": case, "resolution": {"verlet_euler_every": 0}})
+
+
 def test_a_physics_override_with_a_box_reaches_the_scene_and_a_bad_one_is_named():
     # physics.sps_region refers to the scene schema's shared box definition: the config's
     # physics check must resolve it

@@ -50,6 +50,7 @@ def test_table1_relative_differences_against_paper_csv(summaries):
     assert first.ours_mean_N == pytest.approx(s["maxima"]["raw"]["total"]["first"]["mean_N"])
     assert first.lowpass_mean_N == pytest.approx(
         s["maxima"]["lowpass"]["total"]["first"]["mean_N"])
+    assert first.lowpass_n_waves == s["maxima"]["lowpass"]["total"]["first"]["n_waves"] > 0
     assert first.dx_m == 0.02 and first.n_particles == 4400 and first.wall_seconds == 123.4
 
 

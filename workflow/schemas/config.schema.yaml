@@ -73,15 +73,15 @@ properties:
         maximum: 1
         default: 0.2
         description: "Courant number of every case's time step (the scene's numerics.cfl; the paper: 0.2); the cost of a simulated second scales with 1/cfl (README, Time step and integrator)"
+      verlet_euler_every:
+        type: integer
+        minimum: 1
+        description: "Verlet only: an Euler step every N steps (the scene's numerics.verlet_euler_every; README, Time step and integrator)"
       pair_precision:
         type: string
         enum: [float64, float32]
         default: float64
         description: "arithmetic of the fluid-fluid pair terms of every case (the scene's numerics.pair_precision): float32 is about 1.1x faster per step (README, Time step and integrator)"
-  physics:
-    type: object
-    default: {}
-    description: "physics fields of every case's scene (docs/scene.md, physics; e.g. density_diffusion: 0.02), checked against the scene schema; fields not given keep the scene's defaults"
   physics:
     type: object
     default: {}

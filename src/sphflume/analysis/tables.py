@@ -48,7 +48,9 @@ TABLES = {
     "table1_force_maxima_depth": (
         "Table 1: 1st and 2nd force maxima per wave, H = 0.12 m, d varies",
         "total wall force (hydrostatic included), raw signal; lowpass_mean_N is the mean of "
-        "the zero-phase low-passed signal's maxima"),
+        "the zero-phase low-passed signal's maxima, over lowpass_n_waves waves (a wave can "
+        "classify differently in the two signals: a row with n_waves 0 can have a low-passed "
+        "mean)"),
     "table2_fmax_formulas_depth": (
         "Table 2: maximum force, SPH vs Goda (1974) / Goda-Takahashi (1994), d varies",
         "SPH F_max of the raw total force; like-with-like pairs: SPH total vs formula + "
@@ -56,7 +58,9 @@ TABLES = {
     "table3_force_maxima_height": (
         "Table 3: 1st and 2nd force maxima per wave, d = 0.326 m, H varies",
         "total wall force (hydrostatic included), raw signal; lowpass_mean_N is the mean of "
-        "the zero-phase low-passed signal's maxima"),
+        "the zero-phase low-passed signal's maxima, over lowpass_n_waves waves (a wave can "
+        "classify differently in the two signals: a row with n_waves 0 can have a low-passed "
+        "mean)"),
     "table4_fmax_formulas_height": (
         "Table 4: maximum force, SPH vs Goda (1974) / Goda-Takahashi (1994), H varies",
         "SPH F_max of the raw total force; like-with-like pairs: SPH total vs formula + "
@@ -159,6 +163,7 @@ def force_maxima_table(summaries: list[dict], series: str, *, signal: str = "raw
             for stat in ("mean_N", "max_N", "min_N"):
                 row[f"rel_diff_{stat[:-2]}"] = relative_difference(row[f"ours_{stat}"], row[f"paper_{stat}"])
             row[f"{other}_mean_N"] = summary_value(alt, m, "mean_N")
+            row[f"{other}_n_waves"] = summary_value(alt, m, "n_waves") or 0
             row.update(_run_columns(s))
             rows.append(row)
     return pd.DataFrame(rows)

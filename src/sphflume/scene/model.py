@@ -38,7 +38,7 @@ class Numerics:
     reference_depth: float | None = None  # resolved by the loader
     cfl: float = 0.2
     integrator: str = "predictor_corrector"
-    verlet_euler_every: int = 40
+    verlet_euler_every: int = 10
     pair_precision: str = "float64"
     rest_density: float = 1000.0
     gravity: float = 9.81

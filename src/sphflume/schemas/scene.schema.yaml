@@ -42,7 +42,7 @@ properties:
         enum: [predictor_corrector, verlet]
         default: predictor_corrector
         description: "time integration: predictor_corrector (Monaghan 1989, the paper) or verlet (one rate evaluation per step, an Euler step every verlet_euler_every steps; docs/scene.md)"
-      verlet_euler_every: {type: integer, minimum: 1, default: 40, description: "Verlet: an Euler step every N steps (SPHysics 2D, DualSPHysics: 40)"}
+      verlet_euler_every: {type: integer, minimum: 1, default: 10, description: "Verlet: an Euler step every N steps (SPHysics 2D, DualSPHysics: 40; 10 here: the leapfrog lets dissipative and velocity-dependent terms grow a mode that flips sign every step, docs/scene.md)"}
       pair_precision:
         type: string
         enum: [float64, float32]

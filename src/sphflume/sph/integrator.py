@@ -11,11 +11,22 @@ Positions advance with the (XSPH-corrected) velocity of the stage.
 Verlet (verlet_step), with F = (du/dt, dw/dt), D = drho/dt at t_n:
     r_{n+1} = r_n + dt v_n + dt^2/2 F_n
     v_{n+1} = v_{n-1} + (dt_{n-1} + dt_n) F_n,   rho_{n+1} = rho_{n-1} + (dt_{n-1} + dt_n) D_n
-and, every N steps (SPHysics 2D, DualSPHysics: N = 40) and after any change of state that the
+and, every N steps (SPHysics 2D, DualSPHysics: N = 40; ours 10, below) and after any change of state that the
 n-1 values do not know (start, Shepard filter, resume), an Euler step v_{n+1} = v_n + dt F_n,
 rho_{n+1} = rho_n + dt D_n that keeps the odd and even steps from decoupling. SPHysics 2D and
 DualSPHysics write 2 dt for dt_{n-1} + dt_n; the sum (ours) keeps a step that is shortened to
 land on an output or end time from throwing the velocity back to v_{n-1}.
+
+The Euler step every N = 10 steps (ours; verlet_euler_every) instead of 40: the leapfrog
+y_{n+1} = y_{n-1} + 2 dt R(y_n) of a damping rate R = -k y has a second root near -(1 + k dt),
+a mode that flips sign every step and grows by 1 + k dt per step; an Euler step leaves only a
+trace of it. Damping is everywhere in the rates (density diffusion, viscosity, the wall
+barrier's strength that depends on the normal velocity), and for a particle of a thin layer
+with few neighbours beside a wall nothing else holds the mode back: on the almost-dry berm
+(d = 0.206 m, H = 0.12 m, dx = 20 mm, CFL 0.3) such particles flipped density and vertical
+velocity every step with a growth of about 1.2 per step and left the density range, which
+stopped the run (two of two twins); with N = 10 three twins ran 16 s without losing a particle.
+N = 5 was no better (the Euler step amplifies an undamped oscillation by sqrt(1 + (w dt)^2)).
 """
 from __future__ import annotations
 

@@ -76,7 +76,8 @@ class SolverParams:
     #: time integration: "predictor_corrector" (Monaghan 1989; the paper) or "verlet" (one rate
     #: evaluation per step; integrator.verlet_step)
     integrator: str = "predictor_corrector"
-    verlet_euler_every: int = 40        #: Verlet: an Euler step every N steps (SPHysics 2D: 40)
+    verlet_euler_every: int = 10        #: Verlet: an Euler step every N steps (SPHysics 2D: 40;
+    #: integrator module docstring)
     #: arithmetic of the fluid-fluid pair terms: "float64" or "float32" (positions and r_ab
     #: stay float64; equations.fluid_fluid_rates)
     pair_precision: str = "float64"
