@@ -106,6 +106,26 @@ def test_cell_list_finds_exactly_the_brute_force_pairs(open_top):
     assert found == neighbours.brute_force_pairs(x, z, 2 * h)
 
 
+@pytest.mark.parametrize("chunks", [1, 2, 3, 5])
+def test_parallel_counting_sort_is_the_serial_one(chunks):
+    # the solver's sort (threads over chunks of particles) must give the serial stable sort's
+    # order and cell starts exactly: the pair loop's summation order, and so its bits, follow
+    # them. Mostly sorted cells (last step's order) with strays and inactive particles
+    rng = np.random.default_rng(7)
+    n, n_cells = 5000, 400
+    cell = np.sort(rng.integers(0, n_cells, n))
+    strays = rng.integers(0, n, 500)
+    cell[strays] = rng.integers(-1, n_cells, strays.size)
+    order, start = np.zeros(n, dtype=np.int64), np.zeros(n_cells + 1, dtype=np.int64)
+    n_active = neighbours.counting_sort(cell, n_cells, order, start)
+    order_p, start_p = np.full(n, -9, dtype=np.int64), np.full(n_cells + 1, -9, dtype=np.int64)
+    counts = np.full((n_cells + 1, chunks), 123, dtype=np.int64)  # stale scratch
+    assert neighbours.counting_sort_parallel(cell, n_cells, order_p, start_p, counts) == n_active
+    assert n_active == np.sum(cell >= 0) < n
+    np.testing.assert_array_equal(order_p, order)
+    np.testing.assert_array_equal(start_p, start)
+
+
 def test_polyline_wall_normals_point_into_the_fluid_and_fan_convex_corners():
     # a step: bottom, up, along the top; fluid above (left of travel)
     walls = polyline_wall([(0, 0), (1, 0), (1, 0.5), (2, 0.5)], 0.01, "left")

@@ -49,14 +49,14 @@ class CellGrid:
         return self.z_min + self.nz * self.size
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def cell_ids(x, z, active, x_min, z_min, size, nx, nz, out, open_top):
     """Cell id (row-major, z slow) of each particle; INACTIVE for inactive ones or outside the
     grid. With ``open_top`` a particle above the grid is put in the top row of cells instead:
     the neighbour search tests true distances, so it still meets exactly the particles within
     2h of it (none, for a splash in free flight, or the others of its jet)."""
     inv = 1.0 / size
-    for i in range(x.size):
+    for i in prange(x.size):
         if not active[i]:
             out[i] = INACTIVE
             continue
@@ -96,6 +96,39 @@ def counting_sort(cell, n_cells, order, cell_start):
         else:
             order[tail] = i
             tail += 1
+    return n_active
+
+
+@njit(cache=True, parallel=True)
+def counting_sort_parallel(cell, n_cells, order, cell_start, counts):
+    """:func:`counting_sort` with threads over contiguous chunks of the particles: the same
+    ``order`` and ``cell_start`` (a stable sort: chunk k's particles of a cell follow chunk
+    k-1's). ``counts``: scratch of shape (n_cells + 1, chunks), row n_cells for the inactive;
+    a chunk's cells are mostly its own (the particles are in last step's cell order), so the
+    threads rarely write the same cache line. Returns the number of active particles."""
+    n = cell.size
+    chunks = counts.shape[1]
+    for k in prange(chunks):
+        for c in range(n_cells + 1):
+            counts[c, k] = 0
+        for i in range(k * n // chunks, (k + 1) * n // chunks):
+            c = cell[i]
+            counts[c if c >= 0 else n_cells, k] += 1
+    # each (cell, chunk) count becomes that chunk's first position in the cell
+    position = 0
+    for c in range(n_cells + 1):
+        cell_start[c] = position
+        for k in range(chunks):
+            m = counts[c, k]
+            counts[c, k] = position
+            position += m
+    n_active = cell_start[n_cells]
+    for k in prange(chunks):
+        for i in range(k * n // chunks, (k + 1) * n // chunks):
+            c = cell[i]
+            slot = c if c >= 0 else n_cells
+            order[counts[slot, k]] = i
+            counts[slot, k] += 1
     return n_active
 
 

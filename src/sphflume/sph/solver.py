@@ -282,6 +282,8 @@ class Solver:
         self.visc_max = np.zeros(n)
         self.order = np.zeros(n, dtype=np.int64)
         self.cell_start = np.zeros(g.n_cells + 1, dtype=np.int64)
+        #: counting_sort_parallel's per-thread counts (reallocated if the thread count changes)
+        self._sort_counts = np.zeros((g.n_cells + 1, 0), dtype=np.int64)
         self._scratch_fluid = np.zeros_like(self._fluid)
         self._scratch_ids = np.zeros_like(self._ids)
         # start-of-step copy of x, z, u, w, rho (the first rows of _fluid)
@@ -339,7 +341,11 @@ class Solver:
         newly_out = (self.cell == neighbours.INACTIVE) & self.active
         if newly_out.any():
             self._escape_from_grid(np.flatnonzero(newly_out))
-        self.n_active = neighbours.counting_sort(self.cell, g.n_cells, self.order, self.cell_start)
+        threads = numba.get_num_threads()
+        if self._sort_counts.shape[1] != threads:
+            self._sort_counts = np.zeros((g.n_cells + 1, threads), dtype=np.int64)
+        self.n_active = neighbours.counting_sort_parallel(self.cell, g.n_cells, self.order,
+                                                          self.cell_start, self._sort_counts)
         rows = self._sorted_rows
         neighbours.permute_rows(self.order, self._fluid[:rows], self._scratch_fluid[:rows])
         neighbours.permute_rows(self.order, self._ids, self._scratch_ids)
