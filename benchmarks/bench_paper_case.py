@@ -13,6 +13,9 @@ once the waves reach the wall; ``sphflume`` run summaries give both).
 
 Usage: python benchmarks/bench_paper_case.py [--dx 0.00397] [--d 0.326] [--H 0.12]
        [--time 0.02] [--threads 2] [--numerics default|fast] [--dt-ratio 1.0] [--repeats 2]
+       [--sps-x-min X]
+With --sps-x-min the SPS turbulence acts only at x >= X (the scene's physics.sps_region; README
+"Cost": SPS only at the structure).
 """
 from __future__ import annotations
 
@@ -29,9 +32,10 @@ import numba
 from sphflume.flume.run import FlumeRun
 from sphflume.scene import write_scene
 from sphflume.scene.breakwater import composite_breakwater
+from sphflume.scene.model import OpenBox
 
 #: config/fast.yaml's numerics
-FAST = {"integrator": "verlet", "cfl": 0.3, "pair_precision": "float32"}
+FAST = {"integrator": "verlet", "cfl": 0.3, "verlet_euler_every": 10, "pair_precision": "float32"}
 
 
 def peak_rss_mb() -> float:
@@ -65,13 +69,18 @@ def main(argv=None):
     ap.add_argument("--dt-ratio", type=float, default=1.0,
                     help="mean time step of a whole run over that of its first seconds")
     ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--sps-x-min", type=float, default=None,
+                    help="SPS only at x >= this, m (physics.sps_region; default: everywhere)")
     args = ap.parse_args(argv)
     numba.set_num_threads(args.threads)
     rss_before = peak_rss_mb()
     t0 = time.perf_counter()
     scene = composite_breakwater(d=args.d, H=args.H, T=1.3, dx=args.dx, end_time=args.time,
                                  warn=False)
-    scene = dataclasses.replace(scene, physics=dataclasses.replace(scene.physics, settle_time=0.0))
+    physics = {"settle_time": 0.0}
+    if args.sps_x_min is not None:
+        physics["sps_region"] = OpenBox(x_min=args.sps_x_min)
+    scene = dataclasses.replace(scene, physics=dataclasses.replace(scene.physics, **physics))
     if args.numerics == "fast":
         scene = dataclasses.replace(scene, numerics=dataclasses.replace(scene.numerics, **FAST))
     scene_s = time.perf_counter() - t0
@@ -96,7 +105,8 @@ def main(argv=None):
     per_particle = (rss - rss_before) * 1024 * 1024 / n
     print(f"breakwater d = {args.d:g} m, H = {args.H:g} m, dx = {args.dx:g} m, numerics "
           f"{args.numerics} ({scene.numerics.integrator}, CFL {scene.numerics.cfl:g}, "
-          f"{scene.numerics.pair_precision}), threads {args.threads}")
+          f"{scene.numerics.pair_precision}), threads {args.threads}"
+          + ("" if args.sps_x_min is None else f", SPS only at x >= {args.sps_x_min:g} m"))
     print(f"  scene built in {scene_s:.1f} s; {n} fluid particles, {pairs / n:.1f} neighbours "
           f"each; first run (compile or cache load included) {first_wall:.1f} s, set-up of a "
           f"run {setup:.1f} s")
