@@ -54,8 +54,10 @@ def test_verlet_euler_step_keeps_a_damped_particle_from_flipping(euler_every, gr
 
 def test_verlet_still_tank_stays_at_rest():
     # measured (1.0 m x 0.4 m, dx = 0.02 m, 2 s after the settle): max speed 0.029 m/s (1.5 %
-    # of sqrt(g h)), pressure error 3.7 % (predictor-corrector 5.3 %: the xfail in
-    # test_sph_core), in 15,432 steps as the predictor-corrector's 15,430, at half the rates
+    # of sqrt(g h)), pressure error 5.2 % with the Euler step every 10 steps (3.7 % every 40,
+    # 6.8 % every 20: the largest error of a few rows moves that much with the step sequence;
+    # predictor-corrector 5.3 %: the xfail in test_sph_core), in 15,430 steps as the
+    # predictor-corrector's 15,430, at half the rates
     solver, mass0 = tanks.settled_still_tank(width=1.0, depth=0.4, dx=0.02,
                                              integrator="verlet")
     metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
