@@ -242,7 +242,8 @@ def breakwater_from_config(config: dict, d: float, H: float, **overrides) -> Sce
     """:func:`composite_breakwater` from a study config (keys ``geometry``, ``waves.period``,
     ``resolution.dx``, ``resolution.end_time``, the numerics ``resolution.integrator``,
     ``resolution.cfl``, ``resolution.verlet_euler_every``, ``resolution.pair_precision`` and
-    the scene ``physics`` fields of ``physics``; missing keys take the paper's values, or the scene's defaults)."""
+    the scene ``physics`` fields of ``physics``; missing keys take the paper's values, or the
+    scene's defaults)."""
     geometry = _merge(PAPER_GEOMETRY, config.get("geometry"))
     period = config.get("waves", {}).get("period", 1.3)
     resolution = config.get("resolution", {})

@@ -11,11 +11,12 @@ Positions advance with the (XSPH-corrected) velocity of the stage.
 Verlet (verlet_step), with F = (du/dt, dw/dt), D = drho/dt at t_n:
     r_{n+1} = r_n + dt v_n + dt^2/2 F_n
     v_{n+1} = v_{n-1} + (dt_{n-1} + dt_n) F_n,   rho_{n+1} = rho_{n-1} + (dt_{n-1} + dt_n) D_n
-and, every N steps (SPHysics 2D, DualSPHysics: N = 40; ours 10, below) and after any change of state that the
-n-1 values do not know (start, Shepard filter, resume), an Euler step v_{n+1} = v_n + dt F_n,
-rho_{n+1} = rho_n + dt D_n that keeps the odd and even steps from decoupling. SPHysics 2D and
-DualSPHysics write 2 dt for dt_{n-1} + dt_n; the sum (ours) keeps a step that is shortened to
-land on an output or end time from throwing the velocity back to v_{n-1}.
+and, every N steps (SPHysics 2D, DualSPHysics: N = 40; ours 10, below) and after any change
+of state that the n-1 values do not know (start, Shepard filter, resume), an Euler step
+v_{n+1} = v_n + dt F_n, rho_{n+1} = rho_n + dt D_n that keeps the odd and even steps from
+decoupling. SPHysics 2D and DualSPHysics write 2 dt for dt_{n-1} + dt_n; the sum (ours) keeps
+a step that is shortened to land on an output or end time from throwing the velocity back to
+v_{n-1}.
 
 The Euler step every N = 10 steps (ours; verlet_euler_every) instead of 40: the leapfrog
 y_{n+1} = y_{n-1} + 2 dt R(y_n) of a damping rate R = -k y has a second root near -(1 + k dt),
