@@ -92,7 +92,8 @@ def test_cell_list_finds_exactly_the_brute_force_pairs(open_top):
     neighbours.cell_ids(x, z, np.ones(x.size, bool), grid.x_min, grid.z_min, grid.size,
                         grid.nx, grid.nz, cell, open_top)
     assert np.all(cell >= 0)
-    neighbours.counting_sort(cell, grid.n_cells, order, start)
+    neighbours.counting_sort(cell, grid.n_cells, order, start,
+                             np.zeros((grid.n_cells + 1, 2), dtype=np.int64))
     xs, zs, cs = x[order], z[order], cell[order]
     found = set()
     for a in range(x.size):
@@ -107,23 +108,25 @@ def test_cell_list_finds_exactly_the_brute_force_pairs(open_top):
 
 
 @pytest.mark.parametrize("chunks", [1, 2, 3, 5])
-def test_parallel_counting_sort_is_the_serial_one(chunks):
-    # the solver's sort (threads over chunks of particles) must give the serial stable sort's
-    # order and cell starts exactly: the pair loop's summation order, and so its bits, follow
-    # them. Mostly sorted cells (last step's order) with strays and inactive particles
+def test_counting_sort_is_stable_whatever_the_chunks(chunks):
+    # the solver's sort (threads over chunks of particles) must give a stable sort's order and
+    # cell starts exactly, whatever the number of chunks (threads): the pair loop's summation
+    # order, and so its bits, follow them. Mostly sorted cells (last step's order) with strays
+    # and inactive particles (last, in index order)
     rng = np.random.default_rng(7)
     n, n_cells = 5000, 400
     cell = np.sort(rng.integers(0, n_cells, n))
     strays = rng.integers(0, n, 500)
     cell[strays] = rng.integers(-1, n_cells, strays.size)
-    order, start = np.zeros(n, dtype=np.int64), np.zeros(n_cells + 1, dtype=np.int64)
-    n_active = neighbours.counting_sort(cell, n_cells, order, start)
-    order_p, start_p = np.full(n, -9, dtype=np.int64), np.full(n_cells + 1, -9, dtype=np.int64)
+    key = np.where(cell >= 0, cell, n_cells)
+    expected_order = np.argsort(key, kind="stable")
+    expected_start = np.concatenate(([0], np.cumsum(np.bincount(key, minlength=n_cells + 1))))
+    order, start = np.full(n, -9, dtype=np.int64), np.full(n_cells + 1, -9, dtype=np.int64)
     counts = np.full((n_cells + 1, chunks), 123, dtype=np.int64)  # stale scratch
-    assert neighbours.counting_sort_parallel(cell, n_cells, order_p, start_p, counts) == n_active
+    n_active = neighbours.counting_sort(cell, n_cells, order, start, counts)
     assert n_active == np.sum(cell >= 0) < n
-    np.testing.assert_array_equal(order_p, order)
-    np.testing.assert_array_equal(start_p, start)
+    np.testing.assert_array_equal(order, expected_order)
+    np.testing.assert_array_equal(start, expected_start[: n_cells + 1])
 
 
 def test_polyline_wall_normals_point_into_the_fluid_and_fan_convex_corners():

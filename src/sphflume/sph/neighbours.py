@@ -70,42 +70,17 @@ def cell_ids(x, z, active, x_min, z_min, size, nx, nz, out, open_top):
             out[i] = cz * nx + cx
 
 
-@njit(cache=True)
-def counting_sort(cell, n_cells, order, cell_start):
-    """Stable counting sort by cell id.
-
-    Fills ``order`` (sorted position -> particle index; inactive particles last) and
-    ``cell_start`` (size n_cells + 1: particles of cell c are order[cell_start[c]:cell_start[c+1]]).
-    Returns the number of active particles.
-    """
-    cell_start[:] = 0
-    for i in range(cell.size):
-        c = cell[i]
-        if c >= 0:
-            cell_start[c + 1] += 1
-    for c in range(n_cells):
-        cell_start[c + 1] += cell_start[c]
-    n_active = cell_start[n_cells]
-    fill = cell_start[:-1].copy()
-    tail = n_active
-    for i in range(cell.size):
-        c = cell[i]
-        if c >= 0:
-            order[fill[c]] = i
-            fill[c] += 1
-        else:
-            order[tail] = i
-            tail += 1
-    return n_active
-
-
 @njit(cache=True, parallel=True)
-def counting_sort_parallel(cell, n_cells, order, cell_start, counts):
-    """:func:`counting_sort` with threads over contiguous chunks of the particles: the same
-    ``order`` and ``cell_start`` (a stable sort: chunk k's particles of a cell follow chunk
-    k-1's). ``counts``: scratch of shape (n_cells + 1, chunks), row n_cells for the inactive;
-    a chunk's cells are mostly its own (the particles are in last step's cell order), so the
-    threads rarely write the same cache line. Returns the number of active particles."""
+def counting_sort(cell, n_cells, order, cell_start, counts):
+    """Stable counting sort by cell id, threads over contiguous chunks of the particles.
+
+    Fills ``order`` (sorted position -> particle index; inactive particles last, in index
+    order) and ``cell_start`` (size n_cells + 1: particles of cell c are
+    order[cell_start[c]:cell_start[c+1]]). ``counts``: scratch of shape (n_cells + 1, chunks),
+    row n_cells for the inactive; chunk k's particles of a cell follow chunk k-1's, so the
+    result does not depend on the number of chunks. A chunk's cells are mostly its own (the
+    particles come in last step's cell order), so the threads rarely write the same cache
+    line. Returns the number of active particles."""
     n = cell.size
     chunks = counts.shape[1]
     for k in prange(chunks):

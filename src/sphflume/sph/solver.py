@@ -282,8 +282,10 @@ class Solver:
         self.visc_max = np.zeros(n)
         self.order = np.zeros(n, dtype=np.int64)
         self.cell_start = np.zeros(g.n_cells + 1, dtype=np.int64)
-        #: counting_sort_parallel's per-thread counts (reallocated if the thread count changes)
+        #: counting_sort's per-chunk counts: one chunk per thread for the fluid (reallocated if
+        #: the thread count changes), one for the few wall particles
         self._sort_counts = np.zeros((g.n_cells + 1, 0), dtype=np.int64)
+        self._wall_sort_counts = np.zeros((g.n_cells + 1, 1), dtype=np.int64)
         self._scratch_fluid = np.zeros_like(self._fluid)
         self._scratch_ids = np.zeros_like(self._ids)
         # start-of-step copy of x, z, u, w, rho (the first rows of _fluid)
@@ -344,8 +346,8 @@ class Solver:
         threads = numba.get_num_threads()
         if self._sort_counts.shape[1] != threads:
             self._sort_counts = np.zeros((g.n_cells + 1, threads), dtype=np.int64)
-        self.n_active = neighbours.counting_sort_parallel(self.cell, g.n_cells, self.order,
-                                                          self.cell_start, self._sort_counts)
+        self.n_active = neighbours.counting_sort(self.cell, g.n_cells, self.order,
+                                                 self.cell_start, self._sort_counts)
         rows = self._sorted_rows
         neighbours.permute_rows(self.order, self._fluid[:rows], self._scratch_fluid[:rows])
         neighbours.permute_rows(self.order, self._ids, self._scratch_ids)
@@ -420,7 +422,8 @@ class Solver:
             return
         neighbours.cell_ids(self.wall_x, self.wall_z, self._w_active, g.x_min, g.z_min, g.size,
                             g.nx, g.nz, self.w_cell, False)
-        neighbours.counting_sort(self.w_cell, g.n_cells, self.w_order, self.w_cell_start)
+        neighbours.counting_sort(self.w_cell, g.n_cells, self.w_order, self.w_cell_start,
+                                 self._wall_sort_counts)
 
     # ------------------------------------------------------------------ physics
     def _rates(self):
