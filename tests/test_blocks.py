@@ -263,6 +263,13 @@ def test_walls_do_not_pull_a_drop_into_tension():
     assert wall_rate(diagonal, rho0, 2.5, quadrants=3) < -1000.0
     # a quarter of a kernel's water (as in a concave corner) is water, not a drop
     assert wall_rate(diagonal, rho0, 2.5, quadrants=1) < -1000.0
+    # no switch at rest density: just above it the walls take a drop down to rho0 over the
+    # step and no further (the solver's first rates: the nominal step CFL h / c0). A switch
+    # let one-row layers in a corner cross rho0 and back every step
+    step = prm.cfl * prm.smoothing_length / prm.ref_sound_speed
+    assert -1.0 < wall_rate(diagonal, rho0 * (1.0 + 1e-7), 2.5) < 0.0
+    assert wall_rate(diagonal, 1.001 * rho0, 2.5) == pytest.approx(-0.001 * rho0 / step,
+                                                                    rel=1e-9)
 
 
 def test_armour_blocks_lie_on_the_mound():

@@ -498,6 +498,22 @@ def fluid_fluid_rates(
             raw_grad_z[a] = acc[a, col_grad + 1]
 
 
+@njit(cache=True, inline="always")
+def drop_expansion_limit(base_rho, rest_density, inv_span):
+    """Largest expansion rate the walls may give a drop: -max(rho_base - rho0, 0) / span.
+
+    rho_base is the density the integrator's update starts from and span the time it adds
+    the rate over (predictor-corrector: rho_n and dt/2 or dt; Verlet: rho_n and dt, or
+    rho_{n-1} and dt_{n-1} + dt in a leapfrog step), so that the walls take a drop down to
+    rest density in this step and not below. A switch at rho0 (the walls' whole expansion
+    above it, none below) let the step that crossed rho0 overshoot: a one-row layer in the
+    wall's toe corner then went in and out of the rule every step (1000.2 / 1000.0 kg/m^3), a
+    two-step forcing that the leapfrog amplified until the particle left the density range
+    (dx = 14 mm, Verlet, 5.63-5.66 s).
+    """
+    return -max(base_rho - rest_density, 0.0) * inv_span
+
+
 @njit(cache=True, parallel=True, fastmath=True)
 def fluid_wall_forces(
     n, x, z, u, w, rho, p, c,
@@ -506,7 +522,7 @@ def fluid_wall_forces(
     cell_size, h, laminar_viscosity, wall_mass, rest_density, ref_sound_speed, beta, gravity,
     z_surface, still_water_depth, barrier_range, ghost_table, end_table, correct_pressure,
     surface_ref, ax, az, pax, paz, m_xx, m_xz, m_zz, gamma_x, gamma_z, drho_dt,
-    near_wall, damp_u, damp_w,
+    near_wall, damp_u, damp_w, drop_base_rho, drop_inv_span,
 ):
     """Wall terms for the n active fluid particles, then the final accelerations ax, az.
 
@@ -558,7 +574,9 @@ def fluid_wall_forces(
     4. Drops: the wall terms' continuity (2 and 2b together) does not take a sparse particle
        (a drop or a jet a particle or two thick: trace M_a < SPARSE_TRACE = 0.4, M_a the fluid
        part of the correction matrix; 2 in full water, 1.26 beside a flat wall or at the free
-       surface, 0.77 in a 90-degree concave corner of still water) below the rest density.
+       surface, 0.77 in a 90-degree concave corner of still water) below the rest density:
+       its net expansion is limited to drop_expansion_limit(drop_base_rho, rho0,
+       drop_inv_span), which takes it to rho0 over the integrator's update and no further.
        The ghosts mirror water where a drop has air: a lone drop thrown over a caisson crest
        at 2.6 m/s read as receding from the rear face's ghosts at its convex corner, lost 5 %
        of its density per step, went into tension (ghost pull, barrier push) and out of the
@@ -699,8 +717,9 @@ def fluid_wall_forces(
         # the walls do not put a drop (or a jet a particle or two thick) into tension: trace
         # M_a = 2 in full water, 1.26 beside a flat wall or at the surface, 0.77 in a
         # 90-degree concave corner, 0 alone
-        if s_drho < 0.0 and rhoa <= rest_density and m_xx[a] + m_zz[a] < SPARSE_TRACE:
-            s_drho = 0.0
+        if s_drho < 0.0 and m_xx[a] + m_zz[a] < SPARSE_TRACE:
+            s_drho = max(s_drho, drop_expansion_limit(drop_base_rho[a], rest_density,
+                                                      drop_inv_span))
         drho_dt[a] += s_drho
         near_wall[a] = near
 

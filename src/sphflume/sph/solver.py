@@ -428,11 +428,18 @@ class Solver:
                                  self._wall_sort_counts)
 
     # ------------------------------------------------------------------ physics
-    def _rates(self, lagged: bool = False):
+    def _rates(self, lagged: bool = False, drop_base_rho=None, drop_span: float = 0.0):
         """Rates at the current state; with ``lagged`` (Verlet's leapfrog step) the damping
         terms (viscosity, density diffusion, the barrier's velocity terms) take the t_{n-1}
-        velocities and densities."""
+        velocities and densities. ``drop_base_rho`` and ``drop_span``: the densities the
+        integrator's update starts from and the time it adds these rates over
+        (equations.drop_expansion_limit); by default the current densities and the nominal
+        step CFL h / c0 (rates taken outside a step, for its size)."""
         prm = self.params
+        if drop_base_rho is None:
+            drop_base_rho = self.rho
+        if not drop_span > 0.0:
+            drop_span = prm.cfl * self._h / self._c0
         lagged = lagged and prm.lagged_damping
         if lagged:
             damp_u, damp_w, damp_rho = self.u_previous, self.w_previous, self.rho_previous
@@ -474,7 +481,7 @@ class Solver:
             prm.still_water_depth, prm.barrier_range_dx * prm.dx, self._ghost_table,
             self._end_table, prm.kernel_correction, self._surface_ref, self.ax, self.az,
             self.pax, self.paz, self.m_xx, self.m_xz, self.m_zz, self.gamma_x, self.gamma_z,
-            self.drho_dt, self._near_wall, damp_u, damp_w)
+            self.drho_dt, self._near_wall, damp_u, damp_w, drop_base_rho, 1.0 / drop_span)
         if self._frozen_density:  # relax_at_frozen_density: positions move, densities do not
             self.drho_dt[:n] = 0.0
         if prm.sps:
@@ -529,13 +536,13 @@ class Solver:
         else:
             # predictor: rates at t_n
             self._set_walls(self.time)
-            adv_u, adv_w = self._rates()
+            adv_u, adv_w = self._rates(drop_base_rho=y0["rho"], drop_span=0.5 * dt)
             integrator.advance(n, 0.5 * dt, y0["x"], y0["z"], y0["u"], y0["w"], y0["rho"],
                                adv_u, adv_w, self.ax, self.az, self.drho_dt,
                                self.x, self.z, self.u, self.w, self.rho)
             # corrector: rates at t_n + dt/2, then y_{n+1} = y_n + dt R(y_half)
             self._set_walls(self.time + 0.5 * dt)
-            adv_u, adv_w = self._rates()
+            adv_u, adv_w = self._rates(drop_base_rho=y0["rho"], drop_span=dt)
             integrator.advance(n, dt, y0["x"], y0["z"], y0["u"], y0["w"], y0["rho"],
                                adv_u, adv_w, self.ax, self.az, self.drho_dt,
                                self.x, self.z, self.u, self.w, self.rho)
@@ -569,7 +576,11 @@ class Solver:
         self._set_walls(self.time)
         euler = (self.verlet_restart or filtered
                  or self.step_count % prm.verlet_euler_every == 0)
-        adv_u, adv_w = self._rates(lagged=not euler)
+        if euler:
+            adv_u, adv_w = self._rates(drop_base_rho=self.rho, drop_span=dt)
+        else:
+            adv_u, adv_w = self._rates(lagged=True, drop_base_rho=self.rho_previous,
+                                       drop_span=self.dt_previous + dt)
         integrator.verlet_step(self.n_active, dt, self.dt_previous, euler, self.x, self.z,
                                self.u, self.w, self.rho, self.u_previous, self.w_previous,
                                self.rho_previous, adv_u, adv_w, self.ax, self.az, self.drho_dt)
