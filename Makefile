@@ -44,7 +44,8 @@ validate: $(STAMP)
 	$(BIN)/python validation/regular_wave.py --dx 0.012 --gauges-to 4.1 --threads 2; c=$$?; \
 	$(BIN)/python validation/absorption.py --dx 0.03; d=$$?; \
 	$(BIN)/python validation/level_drift.py --dx 0.04; e=$$?; \
-	exit $$((a || b || c || d || e))
+	$(BIN)/python validation/toe_corner.py --run --jobs 2; f=$$?; \
+	exit $$((a || b || c || d || e || f))
 
 clean:
 	rm -rf results/study results/cases results/tables results/figures results/logs .snakemake
