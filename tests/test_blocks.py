@@ -272,6 +272,35 @@ def test_walls_do_not_pull_a_drop_into_tension():
                                                                     rel=1e-9)
 
 
+
+@pytest.mark.parametrize("integrator", ["predictor_corrector", "verlet"])
+def test_a_receding_drop_expands_to_rest_density_and_no_further(integrator):
+    """Stepped, a lone drop 0.05 % above rest density leaving a block's convex corner at
+    2.5 m/s expands to rest density within a step and stays there: each stage's limit uses
+    the density its update starts from and the time it spans (PC: y0 over dt/2 and dt;
+    Verlet: an Euler step, then leapfrog steps from rho_{n-1} over dt_{n-1} + dt). The switch
+    at rest density it replaced held the predictor-corrector's drop above rho0 (its
+    predictor overshot, its corrector then saw no expansion) and took Verlet's below it."""
+    from sphflume.sph.solver import Solver, SolverParams
+
+    hw, hh = 0.1, 0.05
+    walls = closed_wall([[0, -hh], [hw, -hh], [hw, hh], [-hw, hh], [-hw, -hh], [0, -hh]],
+                        0.5 * DX, "right")
+    prm = SolverParams(dx=DX, still_water_depth=0.4, still_water_level=1.0, sps=False,
+                       shepard_every=0, wall_corner_terms=True, integrator=integrator,
+                       verlet_euler_every=5)
+    rho0 = prm.rest_density
+    s = Solver(prm, np.array([hw + 0.3 * DX]), np.array([hh + 0.3 * DX]),
+               np.array([1.0005 * rho0]), np.array([rho0 * DX * DX]), walls,
+               (-0.3, 0.3, -0.3, 0.3), fluid_u=np.array([2.5]), fluid_w=np.zeros(1))
+    densities = []
+    for _ in range(8):  # Verlet: Euler, 4 leapfrog steps, Euler, 2 leapfrog steps
+        s.step()
+        densities.append(float(s.rho[0]))
+    assert s.n_active == 1
+    assert np.allclose(densities, rho0, rtol=0.0, atol=1e-9), densities
+
+
 def test_armour_blocks_lie_on_the_mound():
     scene = composite_breakwater(0.326, 0.12, 1.3, 0.02, end_time=2.0, warn=False,
                                  armour={"n_slope": 3, "n_berm": 1})
