@@ -11,7 +11,9 @@
 # 25 mm) its two-wave maxima moved +26 / -31 % against the noise twin's +2 / -7 %, the incident height -4 %.
 # An Euler step every 10 steps (the scene default; SPHysics 2D's 40 let a thin layer on the
 # almost-dry berm, d = 0.206 m, flip its density every step until it left the density range:
-# sph/integrator.py), and its damping terms lagged to t_{n-1} in the leapfrog steps (the scene
+# sph/integrator.py; since the walls' drop limit lost its switch at rest density, 2026-12-24,
+# every 40 lost nothing in validation/toe_corner.py's four runs at 14 mm: README "the drop limit
+# without a switch"), and its damping terms lagged to t_{n-1} in the leapfrog steps (the scene
 # default numerics.verlet_lagged_damping: README "Verlet's damping terms lagged").
 # Keys not given here keep the values of the other files.
 resolution:
