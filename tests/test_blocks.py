@@ -188,6 +188,17 @@ def test_closed_wall_fans_carry_the_segment_ends():
     assert np.allclose(parts.end_spacing[ends], 0.5 * DX)
 
 
+#: half width and half height of the block the corner and drop tests use, m
+BLOCK_HALF = (0.1, 0.05)
+
+
+def block_walls():
+    """The walls of a rectangular block (BLOCK_HALF) with water outside it, spacing dx/2."""
+    hw, hh = BLOCK_HALF
+    return closed_wall([[0, -hh], [hw, -hh], [hw, hh], [-hw, hh], [-hw, -hh], [0, -hh]],
+                       0.5 * DX, "right")
+
+
 def test_corner_terms_balance_a_lattice_at_rest_round_a_block():
     """A lattice at rest at uniform pressure (p = 1008 Pa) round a block whose faces lie dx/2
     off it: with the corner-aware ghost terms the particles diagonal to the corners are in
@@ -198,9 +209,8 @@ def test_corner_terms_balance_a_lattice_at_rest_round_a_block():
     from sphflume.sph.solver import Solver, SolverParams
     from sphflume.validation.tanks import square_lattice
 
-    hw, hh = 0.1, 0.05
-    walls = closed_wall([[0, -hh], [hw, -hh], [hw, hh], [-hw, hh], [-hw, -hh], [0, -hh]],
-                        0.5 * DX, "right")
+    hw, hh = BLOCK_HALF
+    walls = block_walls()
     x, z = square_lattice(-0.25, 0.25, -0.25, 0.25, DX)
     keep = ~((np.abs(x) < hw) & (np.abs(z) < hh))
     x, z = x[keep], z[keep]
@@ -231,9 +241,8 @@ def test_walls_do_not_pull_a_drop_into_tension():
     corners at the paddle's foot and the wall's toe needs it)."""
     from sphflume.sph.solver import Solver, SolverParams
 
-    hw, hh = 0.1, 0.05
-    walls = closed_wall([[0, -hh], [hw, -hh], [hw, hh], [-hw, hh], [-hw, -hh], [0, -hh]],
-                        0.5 * DX, "right")
+    hw, hh = BLOCK_HALF
+    walls = block_walls()
     prm = SolverParams(dx=DX, still_water_depth=0.4, still_water_level=1.0, sps=False,
                        shepard_every=0, wall_corner_terms=True)
     rho0 = prm.rest_density
@@ -272,7 +281,6 @@ def test_walls_do_not_pull_a_drop_into_tension():
                                                                     rel=1e-9)
 
 
-
 @pytest.mark.parametrize("integrator", ["predictor_corrector", "verlet"])
 def test_a_receding_drop_expands_to_rest_density_and_no_further(integrator):
     """Stepped, a lone drop 0.05 % above rest density leaving a block's convex corner at
@@ -283,9 +291,8 @@ def test_a_receding_drop_expands_to_rest_density_and_no_further(integrator):
     predictor overshot, its corrector then saw no expansion) and took Verlet's below it."""
     from sphflume.sph.solver import Solver, SolverParams
 
-    hw, hh = 0.1, 0.05
-    walls = closed_wall([[0, -hh], [hw, -hh], [hw, hh], [-hw, hh], [-hw, -hh], [0, -hh]],
-                        0.5 * DX, "right")
+    hw, hh = BLOCK_HALF
+    walls = block_walls()
     prm = SolverParams(dx=DX, still_water_depth=0.4, still_water_level=1.0, sps=False,
                        shepard_every=0, wall_corner_terms=True, integrator=integrator,
                        verlet_euler_every=5)

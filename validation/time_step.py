@@ -69,6 +69,25 @@ def run_dir(out: Path, case: str, dx: float, cfl: float, coef: float, integrator
     return out / f"{case}_dx{dx:g}_cfl{cfl:g}_c{coef:g}{suffix}"
 
 
+def scene_and_run(where: Path, d: float, H: float, dx: float, end_time: float,
+                  numerics: dict) -> int:
+    """The breakwater scene of config/config.yaml (`sphflume scene breakwater`) with
+    ``numerics`` set, written to where/scene.yaml, and its run (`sphflume run`, one thread,
+    log in where/run.log, forces in where/forces.nc). Returns the run's exit code."""
+    scene = where / "scene.yaml"
+    cli = [sys.executable, "-m", "sphflume"]
+    subprocess.run(cli + ["scene", "breakwater", "--d", f"{d:g}", "--H", f"{H:g}", "--dx",
+                          f"{dx:g}", "--end-time", f"{end_time:g}", "--config", CONFIG,
+                          "-o", str(scene)], check=True)
+    data = yaml.safe_load(scene.read_text())
+    data.setdefault("numerics", {}).update(numerics)
+    scene.write_text(yaml.safe_dump(data, sort_keys=False))
+    with open(where / "run.log", "w") as log:
+        return subprocess.run(cli + ["run", str(scene), "-o", str(where / "forces.nc"),
+                                     "--threads", "1", "--resume"],
+                              stdout=log, stderr=log).returncode
+
+
 def run_one(out: Path, case: str, dx: float, cfl: float, coef: float, integrator: str,
             precision: str, end_time: float) -> Path:
     """Scene, run and analysis of one variant through the command line (as a user would)."""
@@ -77,20 +96,11 @@ def run_one(out: Path, case: str, dx: float, cfl: float, coef: float, integrator
     where.mkdir(parents=True, exist_ok=True)
     if (where / "out" / "summary.json").exists():
         return where
-    scene = where / "scene.yaml"
+    numerics = dict(cfl=cfl, sound_speed_coef=coef, integrator=integrator,
+                    pair_precision=precision)
+    if scene_and_run(where, d, H, dx, end_time, numerics) != 0:
+        return where  # a run that stopped: failed_rows reads why from its log
     cli = [sys.executable, "-m", "sphflume"]
-    subprocess.run(cli + ["scene", "breakwater", "--d", f"{d:g}", "--H", f"{H:g}", "--dx",
-                          f"{dx:g}", "--end-time", f"{end_time:g}", "--config", CONFIG,
-                          "-o", str(scene)], check=True)
-    data = yaml.safe_load(scene.read_text())
-    data.setdefault("numerics", {}).update(cfl=cfl, sound_speed_coef=coef, integrator=integrator,
-                                           pair_precision=precision)
-    scene.write_text(yaml.safe_dump(data, sort_keys=False))
-    with open(where / "run.log", "w") as log:
-        done = subprocess.run(cli + ["run", str(scene), "-o", str(where / "forces.nc"),
-                                     "--threads", "1", "--resume"], stdout=log, stderr=log)
-    if done.returncode != 0:  # a run that stopped: failed_rows reads why from its log
-        return where
     with open(where / "analyse.log", "w") as log:
         subprocess.run(cli + ["analyse", str(where / "forces.nc"), "--config", CONFIG,
                               "--case", case, "-o", str(where / "out")], check=True,

@@ -23,24 +23,21 @@ from __future__ import annotations
 
 import argparse
 import re
-import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pandas as pd
 import xarray as xr
-import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from time_step import escaped  # noqa: E402  (the same escape count by kind)
+from time_step import escaped, scene_and_run  # noqa: E402  (the same scene, run, escapes)
 
 CASE = (0.206, 0.12)
 DX = 0.014
 #: (Euler step every N steps, damping terms lagged, CFL)
 VARIANTS = tuple((every, lagged, cfl) for every in (10, 40) for lagged in (True, False)
                  for cfl in (0.3, 0.3001))
-CONFIG = "config/config.yaml"
 #: the solver's escape line: "t = 5.66858 s, step 24265: 1 fluid particle(s) left ...: #4236
 #: at (4.348, 0.1961); ..."
 ESCAPE_LINE = re.compile(r"t = ([0-9.]+) s, step \d+: \d+ fluid particle\(s\) (left [^:]+): (.*?); "
@@ -57,20 +54,9 @@ def run_one(out: Path, every: int, lagged: bool, cfl: float, end_time: float) ->
     where.mkdir(parents=True, exist_ok=True)
     if (where / "forces.nc").exists():
         return where
-    scene = where / "scene.yaml"
-    cli = [sys.executable, "-m", "sphflume"]
-    d, H = CASE
-    subprocess.run(cli + ["scene", "breakwater", "--d", f"{d:g}", "--H", f"{H:g}", "--dx",
-                          f"{DX:g}", "--end-time", f"{end_time:g}", "--config", CONFIG,
-                          "-o", str(scene)], check=True)
-    data = yaml.safe_load(scene.read_text())
-    data.setdefault("numerics", {}).update(integrator="verlet", cfl=cfl,
-                                           pair_precision="float32", verlet_euler_every=every,
-                                           verlet_lagged_damping=lagged)
-    scene.write_text(yaml.safe_dump(data, sort_keys=False))
-    with open(where / "run.log", "w") as log:
-        subprocess.run(cli + ["run", str(scene), "-o", str(where / "forces.nc"), "--threads",
-                              "1", "--resume"], stdout=log, stderr=log)
+    scene_and_run(where, *CASE, DX, end_time,
+                  dict(integrator="verlet", cfl=cfl, pair_precision="float32",
+                       verlet_euler_every=every, verlet_lagged_damping=lagged))
     return where
 
 
