@@ -45,7 +45,8 @@ validate: $(STAMP)
 	$(BIN)/python validation/absorption.py --dx 0.03; d=$$?; \
 	$(BIN)/python validation/level_drift.py --dx 0.04; e=$$?; \
 	$(BIN)/python validation/toe_corner.py --run --jobs 2; f=$$?; \
-	exit $$((a || b || c || d || e || f))
+	$(BIN)/python validation/lone_particles.py --run; g=$$?; \
+	exit $$((a || b || c || d || e || f || g))
 
 clean:
 	rm -rf results/study results/cases results/tables results/figures results/logs .snakemake
