@@ -33,7 +33,7 @@ import pandas as pd
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-from time_step import CONFIG  # noqa: E402  (the study config the scenes come from)
+from time_step import write_scene  # noqa: E402  (the study's breakwater scene)
 
 CASE = (0.186, 0.12)
 DX = 0.025
@@ -41,37 +41,28 @@ END_TIME = 7.4            # s: two wave arrivals at the wall after the first
 RECORD_FROM = 5.8         # s
 LONE_TRACE = 0.05         #: fluid trace of M below which a particle is alone
 EVENT_FORCE = 500.0       #: N/m: panel force that opens an event
-
-
-def make_scene(where: Path) -> Path:
-    import subprocess
-    scene = where / "scene.yaml"
-    subprocess.run([sys.executable, "-m", "sphflume", "scene", "breakwater", "--d", f"{CASE[0]:g}",
-                    "--H", f"{CASE[1]:g}", "--dx", f"{DX:g}", "--end-time", f"{END_TIME:g}",
-                    "--config", CONFIG, "-o", str(scene)], check=True)
-    return scene
+#: (steps.csv column, table prefix) of the three readings of the panel force
+READINGS = (("probe_force_N_per_m", "probes"), ("floored_probe_force_N_per_m", "floored"),
+            ("ghost_reaction_N_per_m", "ghost_reaction"))
 
 
 def full_water_fraction(probe_offset: float, dx: float, h: float) -> float:
     """Kernel volume fraction sum V W at a probe probe_offset off a straight wall in full water
     (a lattice from dx/2 off the wall, spacing dx)."""
-    from sphflume.sph.kernel import kernel_value
-    n = int(np.ceil(2.0 * h / dx)) + 2          # lattice rows either side of the probe
+    from sphflume.sph.kernel import kernel_values
+    from sphflume.validation.tanks import square_lattice
+    rows = int(np.ceil(2.0 * h / dx)) + 2          # lattice rows either side of the probe
     columns = int(np.ceil((probe_offset + 2.0 * h) / dx)) + 1
-    total = 0.0
-    for i in range(columns):
-        xn = (i + 0.5) * dx - probe_offset   # normal distance of the column from the probe
-        for k in range(-n, n + 1):
-            total += dx * dx * kernel_value(float(np.hypot(xn, (k + 0.5) * dx)), h)
-    return total
+    x, z = square_lattice(0.0, columns * dx, -rows * dx, (rows + 1) * dx, dx)
+    return float(dx * dx * kernel_values(np.hypot(x - probe_offset, z), h).sum())
 
 
 def record(where: Path) -> None:
     from sphflume.flume.run import FlumeRun
     from sphflume.probes.measure import carried_pressure
     from sphflume.sph.interpolation import shepard_interpolate
-    from sphflume.sph.kernel import wall_line_integral
-    scene = make_scene(where)
+    from sphflume.sph.kernel import wall_line_integral, wall_line_integral_table
+    scene = write_scene(where, *CASE, DX, END_TIME)
     log = open(where / "run.log", "w")
     job = FlumeRun(scene, where / "forces.nc", threads=1, progress=False,
                    log=lambda *a: print(*a, file=log, flush=True))
@@ -85,6 +76,7 @@ def record(where: Path) -> None:
     normal = np.asarray(panel.normal, dtype=float)
     tangent = (np.asarray(panel.end, dtype=float) - start) / panel.length
     h = s.params.smoothing_length
+    ghost_table = wall_line_integral_table(s.params.h_factor)
     phi_full = full_water_fraction(panel.offset, s.params.dx, h)
     rows = []
 
@@ -105,7 +97,7 @@ def record(where: Path) -> None:
         near = np.flatnonzero((psi > 0.0) & (psi < 2.0 * h) & (along > 0.0)
                               & (along < panel.length))
         volume = solver.mass[near] / solver.rho[near]
-        lam = np.array([wall_line_integral(q, h, solver._ghost_table) for q in psi[near]])
+        lam = np.array([wall_line_integral(q, h, ghost_table) for q in psi[near]])
         reaction = float(np.sum(2.0 * volume * solver.p[near] * lam))
         trace = solver.m_xx[near] + solver.m_zz[near]
         rows.append((solver.time, solver.step_count, float(np.sum(p * weights)),
@@ -136,9 +128,7 @@ def tabulate(where: Path) -> pd.DataFrame:
                "ms_above_threshold": 1000.0 * (t[last - 1] - t[first]),
                "max_pressure_near_panel_kPa": df.max_pressure_near_panel_Pa[m].max() / 1e3,
                "lone_particle_steps": int(df.lone_particles[m].sum())}
-        for col, name in (("probe_force_N_per_m", "probes"),
-                          ("floored_probe_force_N_per_m", "floored"),
-                          ("ghost_reaction_N_per_m", "ghost_reaction")):
+        for col, name in READINGS:
             row[f"{name}_peak_N_per_m"] = df[col][m].max()
             row[f"{name}_mean_N_per_m"] = df[col][m].mean()
             row[f"{name}_impulse_N_s_per_m"] = np.trapezoid(df[col][m], t[m])
@@ -146,9 +136,7 @@ def tabulate(where: Path) -> pd.DataFrame:
     window = {"event": f"whole window {t[0]:.2f}-{t[-1]:.2f} s",
               "lone_particle_steps": int(df.lone_particles.sum()),
               "max_pressure_near_panel_kPa": df.max_pressure_near_panel_Pa.max() / 1e3}
-    for col, name in (("probe_force_N_per_m", "probes"),
-                      ("floored_probe_force_N_per_m", "floored"),
-                      ("ghost_reaction_N_per_m", "ghost_reaction")):
+    for col, name in READINGS:
         window[f"{name}_peak_N_per_m"] = df[col].max()
         window[f"{name}_mean_N_per_m"] = df[col].mean()
     rows.append(window)

@@ -69,19 +69,27 @@ def run_dir(out: Path, case: str, dx: float, cfl: float, coef: float, integrator
     return out / f"{case}_dx{dx:g}_cfl{cfl:g}_c{coef:g}{suffix}"
 
 
+def write_scene(where: Path, d: float, H: float, dx: float, end_time: float,
+                numerics: dict | None = None) -> Path:
+    """The breakwater scene of config/config.yaml (`sphflume scene breakwater`), with
+    ``numerics`` set if given, written to where/scene.yaml; returns its path."""
+    scene = where / "scene.yaml"
+    subprocess.run([sys.executable, "-m", "sphflume", "scene", "breakwater", "--d", f"{d:g}",
+                    "--H", f"{H:g}", "--dx", f"{dx:g}", "--end-time", f"{end_time:g}",
+                    "--config", CONFIG, "-o", str(scene)], check=True)
+    if numerics:
+        data = yaml.safe_load(scene.read_text())
+        data.setdefault("numerics", {}).update(numerics)
+        scene.write_text(yaml.safe_dump(data, sort_keys=False))
+    return scene
+
+
 def scene_and_run(where: Path, d: float, H: float, dx: float, end_time: float,
                   numerics: dict) -> int:
-    """The breakwater scene of config/config.yaml (`sphflume scene breakwater`) with
-    ``numerics`` set, written to where/scene.yaml, and its run (`sphflume run`, one thread,
+    """write_scene's scene with ``numerics`` set and its run (`sphflume run`, one thread,
     log in where/run.log, forces in where/forces.nc). Returns the run's exit code."""
-    scene = where / "scene.yaml"
+    scene = write_scene(where, d, H, dx, end_time, numerics)
     cli = [sys.executable, "-m", "sphflume"]
-    subprocess.run(cli + ["scene", "breakwater", "--d", f"{d:g}", "--H", f"{H:g}", "--dx",
-                          f"{dx:g}", "--end-time", f"{end_time:g}", "--config", CONFIG,
-                          "-o", str(scene)], check=True)
-    data = yaml.safe_load(scene.read_text())
-    data.setdefault("numerics", {}).update(numerics)
-    scene.write_text(yaml.safe_dump(data, sort_keys=False))
     with open(where / "run.log", "w") as log:
         return subprocess.run(cli + ["run", str(scene), "-o", str(where / "forces.nc"),
                                      "--threads", "1", "--resume"],
