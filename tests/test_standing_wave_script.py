@@ -1,0 +1,72 @@
+"""validation/standing_wave.py: its scene, its wall-elevation fit and its table on a synthetic
+standing wave whose wall force is known."""
+import importlib.util
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphflume.scene import load_scene
+from sphflume.waves.dispersion import wavenumber
+
+SCRIPT = Path(__file__).resolve().parents[1] / "validation" / "standing_wave.py"
+
+
+@pytest.fixture(scope="module")
+def script():
+    spec = importlib.util.spec_from_file_location("standing_wave", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_scene_has_both_panels_on_the_end_wall(script, tmp_path):
+    dx = 0.04
+    scene = load_scene(script.write_case(tmp_path, dx), warn=False)
+    face, one_dx = scene.force_panels
+    length = round(script.LENGTH / dx) * dx
+    assert (face.name, one_dx.name) == script.PANELS
+    assert face.start[0] == pytest.approx(length) and face.normal == pytest.approx((-1.0, 0.0))
+    assert one_dx.offset == dx and face.offset == 0.0
+    gauges = sorted(length - g.x for g in scene.gauges)
+    assert gauges == pytest.approx(sorted((2 * dx,) + script.WALL_GAUGES))
+
+
+def test_the_wall_elevation_fit_recovers_a_partial_standing_wave(script):
+    k = 3.1
+    s = np.array([0.08, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3])
+    incident, reflected = 0.03 * np.exp(0.4j), 0.027 * np.exp(0.9j)
+    z = incident * np.exp(1j * k * s) + reflected * np.exp(-1j * k * s)
+    assert script.wall_elevation(s, z, k) == pytest.approx(incident + reflected, abs=1e-12)
+
+
+def test_the_table_reads_a_known_wall_force_against_linear_theory(script, tmp_path):
+    # a standing wave of amplitude a at the wall, eta = a cos(k s) cos(omega t), and wall forces
+    # hydrostatic + ratio x theory x cos(omega t) (+ a second harmonic the fit must ignore)
+    dx, a = 0.02, 0.05
+    k = float(wavenumber(script.PERIOD, script.DEPTH))
+    omega = 2 * math.pi / script.PERIOD
+    t = np.arange(0.0, script.END_TIME + 1e-9, 1e-3)
+    length = round(script.LENGTH / dx) * dx
+    s = np.array((2 * dx,) + script.WALL_GAUGES)
+    eta = a * np.cos(k * s)[:, None] * np.cos(omega * t)[None, :]
+    theory = 1000.0 * 9.81 * a * math.tanh(k * script.DEPTH) / k
+    hydro = 0.5 * 1000.0 * 9.81 * script.DEPTH ** 2
+    ratios = {"wall": 0.93, "wall_1dx": 1.04}
+    force = np.array([hydro + r * theory * np.cos(omega * t) + 20.0 * np.cos(2 * omega * t)
+                      for r in ratios.values()])
+    where = tmp_path / "dx0.02"
+    where.mkdir()
+    xr.Dataset(
+        {"gauge_elevation": (("gauge", "time"), eta), "gauge_x": ("gauge", length - s),
+         "wall_force": (("panel", "time"), force),
+         "hydrostatic_force": ("panel", [hydro, hydro])},
+        coords={"time": t, "panel": list(ratios)},
+        attrs={"n_fluid": 1, "steps": 1, "wall_seconds": 1.0}).to_netcdf(where / "forces.nc")
+    rows = {r["panel"]: r for r in script.case_rows(where, dx)}
+    for panel, ratio in ratios.items():
+        assert rows[panel]["eta_wall_m"] == pytest.approx(a, rel=1e-6)
+        assert rows[panel]["force_amplitude_vs_theory"] == pytest.approx(ratio, rel=1e-6)
+        assert rows[panel]["mean_force_vs_hydrostatic_pct"] == pytest.approx(0.0, abs=1e-6)
