@@ -47,7 +47,8 @@ validate: $(STAMP)
 	$(BIN)/python validation/toe_corner.py --run --jobs 2; f=$$?; \
 	$(BIN)/python validation/lone_particles.py --run; g=$$?; \
 	$(BIN)/python validation/face_probes.py --run --jobs 2; h=$$?; \
-	exit $$((a || b || c || d || e || f || g || h))
+	$(BIN)/python validation/standing_wave.py --run --jobs 2; i=$$?; \
+	exit $$((a || b || c || d || e || f || g || h || i))
 
 clean:
 	rm -rf results/study results/cases results/tables results/figures results/logs .snakemake

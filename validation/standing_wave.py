@@ -15,8 +15,9 @@ fluid, the default before 2026-12-24). Over a window of whole periods, per run a
   the wall, fitted as an incident and a reflected wave, Z(s) = A exp(i k s) + B exp(-i k s)
   (s the distance from the wall), Z_w = A + B: it holds whatever the wave lost on its way,
   so the ratio tests the pressure reading, not the wave making;
-- the mean force over the window against the hydrostatic force (a standing wave raises the
-  mean force by a second-order amount: reported, not judged);
+- the mean force over the window and before the wave reaches the wall (0.3-1.2 s) against the
+  hydrostatic force (a standing wave raises the mean force by a second-order amount:
+  reported, not judged);
 - the mean of the per-period maxima of the low-passed (10 Hz) force.
 
     python validation/standing_wave.py --run [--dx 0.03 0.02 0.014 0.01] [--jobs 2]
@@ -50,6 +51,9 @@ WALL_GAUGES = (0.05, 0.1, 0.15, 0.2, 0.25, 0.3)   #: m from the wall (and 2 dx)
 DX = (0.03, 0.02, 0.014, 0.01)
 PANELS = ("wall", "wall_1dx")
 LOWPASS_HZ = 10.0
+#: s: before anything the paddle makes reaches the wall (2.5 m at sqrt(g h) = 1.79 m/s: 1.4 s)
+STILL_WINDOW = (0.3, 1.2)
+FACE_TOLERANCE = 0.05   #: exit code: F1 of the face panel at the finest dx within 5 % of theory
 
 
 def window() -> tuple[float, float]:
@@ -123,6 +127,7 @@ def case_rows(where: Path, dx: float) -> list[dict]:
     with xr.open_dataset(where / "forces.nc", decode_timedelta=False) as ds:
         t = ds.time.values
         inside = (t >= lo) & (t < hi)   # whole periods: half open
+        still = (t >= STILL_WINDOW[0]) & (t < STILL_WINDOW[1])
         length = float(ds.gauge_x.values.max() + 2.0 * dx)
         distance = length - ds.gauge_x.values
         eta = ds.gauge_elevation.values[:, inside]
@@ -144,6 +149,7 @@ def case_rows(where: Path, dx: float) -> list[dict]:
                 "dx_m": dx, "panel": panel,
                 "eta_wall_m": eta_wall,
                 "gauge_2dx_amplitude_m": float(abs(z_gauges[np.argmin(distance)])),
+                "mean_elevation_m": float(eta.mean()),
                 "force_amplitude_N_per_m": f1,
                 "linear_theory_N_per_m": theory,
                 "force_amplitude_vs_theory": f1 / theory,
@@ -151,6 +157,7 @@ def case_rows(where: Path, dx: float) -> list[dict]:
                 "mean_force_N_per_m": float(force[inside].mean()),
                 "hydrostatic_N_per_m": hydro,
                 "mean_force_vs_hydrostatic_pct": 100.0 * (force[inside].mean() / hydro - 1.0),
+                "still_mean_force_vs_hydrostatic_pct": 100.0 * (force[still].mean() / hydro - 1.0),
                 "lowpass_max_mean_N_per_m": float(np.mean(maxima)),
                 "fluid_particles": int(ds.attrs["n_fluid"]),
                 "steps": int(ds.attrs["steps"]),
@@ -172,14 +179,17 @@ def markdown(table: pd.DataFrame) -> str:
              "periods). F1: the wall force's amplitude at omega; theory: rho0 g |eta_w| tanh(kh)/k "
              "from the elevation fitted at the wall.", "",
              "| dx (mm) | panel | \\|eta_w\\| (mm) | F1 (N/m) | theory (N/m) | F1 / theory | "
-             "mean force vs hydrostatic | low-passed max (N/m) |",
-             "|---|---|---|---|---|---|---|---|"]
+             "F2 (N/m) | mean force vs hydrostatic (before the wave) | mean elevation at the wall gauges (mm) | "
+             "low-passed max (N/m) | particles | steps | wall (s) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in table.itertuples():
         lines.append(f"| {r.dx_m * 1000:g} | {r.panel} | {r.eta_wall_m * 1000:.1f} | "
                      f"{r.force_amplitude_N_per_m:.1f} | {r.linear_theory_N_per_m:.1f} | "
-                     f"{r.force_amplitude_vs_theory:.3f} | "
-                     f"{r.mean_force_vs_hydrostatic_pct:+.2f} % | "
-                     f"{r.lowpass_max_mean_N_per_m:.1f} |")
+                     f"{r.force_amplitude_vs_theory:.3f} | {r.second_harmonic_N_per_m:.1f} | "
+                     f"{r.mean_force_vs_hydrostatic_pct:+.2f} % "
+                     f"({r.still_mean_force_vs_hydrostatic_pct:+.2f} %) | "
+                     f"{r.mean_elevation_m * 1000:+.1f} | {r.lowpass_max_mean_N_per_m:.1f} | "
+                     f"{r.fluid_particles:,} | {r.steps:,} | {r.wall_seconds:.0f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -228,7 +238,12 @@ def main(argv=None) -> int:
     (args.out / "standing_wave.md").write_text(text)
     figure(table, args.out / "standing_wave.png")
     print(text)
-    return 0
+    finest = table[(table.panel == "wall") & (table.dx_m == table.dx_m.min())]
+    ratio = float(finest.force_amplitude_vs_theory.iloc[0])
+    ok = abs(ratio - 1.0) <= FACE_TOLERANCE
+    print(f"face panel at dx = {finest.dx_m.iloc[0]:g} m: F1 / theory = {ratio:.3f} "
+          f"({'within' if ok else 'NOT within'} {FACE_TOLERANCE:.0%})")
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":
