@@ -32,6 +32,12 @@ def test_the_scene_has_both_panels_on_the_end_wall(script, tmp_path):
     assert one_dx.offset == dx and face.offset == 0.0
     gauges = sorted(length - g.x for g in scene.gauges)
     assert gauges == pytest.approx(sorted((2 * dx,) + script.WALL_GAUGES))
+    assert scene.run.end_time == script.END_TIME
+    still = load_scene(script.write_case(tmp_path / "still", dx, still=True), warn=False)
+    assert still.run.end_time == script.STILL_END_TIME
+    # the same panels (its wall is lower: the flume's crest follows H)
+    assert [(p.name, p.start, p.offset) for p in still.force_panels] == [
+        (p.name, p.start, p.offset) for p in scene.force_panels]
 
 
 def test_the_wall_elevation_fit_recovers_a_partial_standing_wave(script):
@@ -70,3 +76,32 @@ def test_the_table_reads_a_known_wall_force_against_linear_theory(script, tmp_pa
         assert rows[panel]["eta_wall_m"] == pytest.approx(a, rel=1e-6)
         assert rows[panel]["force_amplitude_vs_theory"] == pytest.approx(ratio, rel=1e-6)
         assert rows[panel]["mean_force_vs_hydrostatic_pct"] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_the_still_table_reads_probe_deficits_against_hydrostatics(script, tmp_path):
+    # probes 100 Pa under rho0 g (h - z) everywhere on the face, exact at 1 dx; the wall force
+    # 2 % low on the face
+    z = np.linspace(0.01, 0.49, 25)
+    t = np.arange(0.0, script.STILL_END_TIME + 1e-9, 0.01)
+    hydro_p = 1000.0 * 9.81 * (script.DEPTH - z)
+    pressure = np.concatenate([hydro_p - 100.0, hydro_p])[:, None] * np.ones_like(t)[None, :]
+    hydro = 0.5 * 1000.0 * 9.81 * script.DEPTH ** 2
+    force = np.array([0.98 * hydro, hydro])[:, None] * np.ones_like(t)[None, :]
+    where = tmp_path / "still_dx0.02"
+    where.mkdir()
+    xr.Dataset(
+        {"probe_pressure": (("probe", "time"), pressure),
+         "probe_z": ("probe", np.concatenate([z, z])),
+         "probe_panel": ("probe", ["wall"] * 25 + ["wall_1dx"] * 25),
+         "gauge_elevation": (("gauge", "time"), np.full((2, t.size), 0.001)),
+         "wall_force": (("panel", "time"), force),
+         "hydrostatic_force": ("panel", [hydro, hydro])},
+        coords={"time": t, "panel": list(script.PANELS)}).to_netcdf(where / "forces.nc")
+    face, one_dx = script.still_rows(where, 0.02)
+    assert face["mean_force_vs_hydrostatic_pct"] == pytest.approx(-2.0, abs=1e-9)
+    assert one_dx["mean_force_vs_hydrostatic_pct"] == pytest.approx(0.0, abs=1e-9)
+    assert face["lowest_probe_z_m"] == pytest.approx(0.01)
+    assert face["lowest_probe_vs_hydrostatic_Pa"] == pytest.approx(-100.0, abs=1e-6)
+    assert face["mid_depth_probe_vs_hydrostatic_Pa"] == pytest.approx(-100.0, abs=1e-6)
+    assert one_dx["lowest_probe_vs_hydrostatic_Pa"] == pytest.approx(0.0, abs=1e-6)
+    assert face["mean_elevation_m"] == pytest.approx(0.001)

@@ -20,11 +20,18 @@ fluid, the default before 2026-12-24). Over a window of whole periods, per run a
   reported, not judged);
 - the mean of the per-period maxima of the low-passed (10 Hz) force.
 
+And the same flume in still water (``still_dx*``, paddle amplitude 1e-6 m, 6 s): the mean wall
+force over 0.3-6 s (two periods of the flume's seiche, 2 L / sqrt(g h) = 2.8 s) against the
+hydrostatic force, the mean elevation at the gauges, and the mean probe pressure against
+rho0 g (h - z) at the lowest probe, near the bed, and at mid-depth: what the still water
+itself reads on a full-depth wall.
+
     python validation/standing_wave.py --run [--dx 0.03 0.02 0.014 0.01] [--jobs 2]
     python validation/standing_wave.py             # tabulate what --out holds
 
-Writes under --out (default validation/out/standing_wave) one directory per dx (scene.yaml,
-forces.nc, run.log) and standing_wave.csv / .md / .png.
+Writes under --out (default validation/out/standing_wave) two directories per dx (dx*/ and
+still_dx*/: scene.yaml, forces.nc, run.log) and standing_wave.csv, still_wall.csv,
+standing_wave.md / .png.
 """
 from __future__ import annotations
 
@@ -53,6 +60,8 @@ PANELS = ("wall", "wall_1dx")
 LOWPASS_HZ = 10.0
 #: s: before anything the paddle makes reaches the wall (2.5 m at sqrt(g h) = 1.79 m/s: 1.4 s)
 STILL_WINDOW = (0.3, 1.2)
+STILL_END_TIME = 6.0     #: s: the still flume's run
+STILL_AVERAGE = (0.3, 6.0)
 FACE_TOLERANCE = 0.05   #: exit code: F1 of the face panel at the finest dx within 5 % of theory
 
 
@@ -60,19 +69,22 @@ def window() -> tuple[float, float]:
     return END_TIME - PERIODS_IN_WINDOW * PERIOD, END_TIME
 
 
-def run_dir(out: Path, dx: float) -> Path:
-    return out / f"dx{dx:g}"
+def run_dir(out: Path, dx: float, still: bool = False) -> Path:
+    return out / f"{'still_' if still else ''}dx{dx:g}"
 
 
-def write_case(where: Path, dx: float) -> Path:
-    """The flume's scene with gauges in front of the end wall and its two panels."""
+def write_case(where: Path, dx: float, still: bool = False) -> Path:
+    """The flume's scene with gauges in front of the end wall and its two panels (``still``:
+    a paddle amplitude of 1e-6 m, run for STILL_END_TIME)."""
     from sphflume.scene import write_scene
     from sphflume.scene.breakwater import flat_flume
 
     length = round(LENGTH / dx) * dx
     gauges = [length - s for s in (2.0 * dx,) + WALL_GAUGES]
-    scene = flat_flume(DEPTH, HEIGHT, PERIOD, dx, length=length, end_time=END_TIME,
-                       gauge_x=gauges, name=f"standing_wave_dx{dx:g}", warn=False)
+    scene = flat_flume(DEPTH, 1e-6 if still else HEIGHT, PERIOD, dx, length=length,
+                       end_time=STILL_END_TIME if still else END_TIME, gauge_x=gauges,
+                       name=f"{'still_flume' if still else 'standing_wave'}_dx{dx:g}",
+                       warn=False)
     path = where / "scene.yaml"
     write_scene(scene, path)
     doc = yaml.safe_load(path.read_text())
@@ -83,12 +95,12 @@ def write_case(where: Path, dx: float) -> Path:
     return path
 
 
-def run_case(out: Path, dx: float) -> Path:
-    where = run_dir(out, dx)
+def run_case(out: Path, dx: float, still: bool = False) -> Path:
+    where = run_dir(out, dx, still)
     where.mkdir(parents=True, exist_ok=True)
     if (where / "forces.nc").exists():
         return where
-    if run_scene(where, write_case(where, dx)) != 0:
+    if run_scene(where, write_case(where, dx, still)) != 0:
         raise RuntimeError(f"{where}: the run failed (see {where / 'run.log'})")
     return where
 
@@ -166,10 +178,59 @@ def case_rows(where: Path, dx: float) -> list[dict]:
     return rows
 
 
+def still_rows(where: Path, dx: float) -> list[dict]:
+    """The still flume's mean wall force and probe pressures against hydrostatics."""
+    lo, hi = STILL_AVERAGE
+    with xr.open_dataset(where / "forces.nc", decode_timedelta=False) as ds:
+        t = ds.time.values
+        inside = (t >= lo) & (t < hi)
+        names = [str(p) for p in ds.panel.values]
+        hydro = float(ds.hydrostatic_force.values[names.index("wall")])
+        pressure = ds.probe_pressure.values[:, inside].mean(axis=1)
+        owner = ds.probe_panel.values.astype(str)
+        z = ds.probe_z.values
+        rows = []
+        for panel in PANELS:
+            force = ds.wall_force.values[names.index(panel), inside].astype(float)
+            mine = owner == panel
+            deficit = pressure[mine] - 1000.0 * 9.81 * (DEPTH - z[mine])
+            zp = z[mine]
+            lowest, middle = np.argmin(zp), np.argmin(np.abs(zp - 0.5 * DEPTH))
+            rows.append({"dx_m": dx, "panel": panel, "hydrostatic_N_per_m": hydro,
+                         "mean_force_N_per_m": float(force.mean()),
+                         "mean_force_vs_hydrostatic_pct": 100.0 * (force.mean() / hydro - 1.0),
+                         "mean_elevation_m": float(ds.gauge_elevation.values[:, inside].mean()),
+                         "lowest_probe_z_m": float(zp[lowest]),
+                         "lowest_probe_vs_hydrostatic_Pa": float(deficit[lowest]),
+                         "mid_depth_probe_vs_hydrostatic_Pa": float(deficit[middle])})
+    return rows
+
+
 def tabulate(out: Path, dxs) -> pd.DataFrame:
     rows = [r for dx in dxs if (run_dir(out, dx) / "forces.nc").exists()
             for r in case_rows(run_dir(out, dx), dx)]
     return pd.DataFrame(rows)
+
+
+def tabulate_still(out: Path, dxs) -> pd.DataFrame:
+    rows = [r for dx in dxs if (run_dir(out, dx, True) / "forces.nc").exists()
+            for r in still_rows(run_dir(out, dx, True), dx)]
+    return pd.DataFrame(rows)
+
+
+def still_markdown(table: pd.DataFrame) -> str:
+    lo, hi = STILL_AVERAGE
+    lines = ["", f"The same flume in still water, means over {lo:g}-{hi:g} s: the wall force "
+             "against hydrostatic, the gauges' mean elevation, and the probe pressure against "
+             "rho0 g (h - z) at the lowest probe and at mid-depth.", "",
+             "| dx (mm) | panel | mean force vs hydrostatic | mean elevation (mm) | "
+             "lowest probe (z, Pa off) | mid-depth probe (Pa off) |", "|---|---|---|---|---|---|"]
+    for r in table.itertuples():
+        lines.append(f"| {r.dx_m * 1000:g} | {r.panel} | {r.mean_force_vs_hydrostatic_pct:+.2f} % "
+                     f"| {r.mean_elevation_m * 1000:+.1f} | {r.lowest_probe_z_m * 1000:.0f} mm, "
+                     f"{r.lowest_probe_vs_hydrostatic_Pa:+.0f} | "
+                     f"{r.mid_depth_probe_vs_hydrostatic_Pa:+.0f} |")
+    return "\n".join(lines) + "\n"
 
 
 def markdown(table: pd.DataFrame) -> str:
@@ -228,13 +289,18 @@ def main(argv=None) -> int:
     if args.run:
         # the finest first: it takes longest
         with ThreadPoolExecutor(args.jobs) as pool:
-            list(pool.map(lambda dx: run_case(args.out, dx), sorted(args.dx)))
+            jobs = [(dx, still) for still in (False, True) for dx in sorted(args.dx)]
+            list(pool.map(lambda job: run_case(args.out, *job), jobs))
     table = tabulate(args.out, args.dx)
     if table.empty:
         print(f"no runs under {args.out}: run with --run first", file=sys.stderr)
         return 1
     table.to_csv(args.out / "standing_wave.csv", index=False)
+    still = tabulate_still(args.out, args.dx)
     text = markdown(table)
+    if not still.empty:
+        still.to_csv(args.out / "still_wall.csv", index=False)
+        text += still_markdown(still)
     (args.out / "standing_wave.md").write_text(text)
     figure(table, args.out / "standing_wave.png")
     print(text)
