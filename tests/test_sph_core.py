@@ -201,6 +201,28 @@ def test_still_tank_pressure_is_hydrostatic_with_the_renormalised_diffusion():
     assert np.array_equal(np.sort(solver.mass), mass0)
 
 
+def test_still_tank_pressure_is_hydrostatic_with_a_shorter_barrier():
+    # physics.barrier_range: 0.3 (dx) instead of the default 0.5. At rest the bottom row sits
+    # dx/2 above the bed, at the edge of a 0.5 dx barrier, which then carries part of its
+    # weight (particle pressures low in the bottom rows; on a full-depth wall of the still
+    # flume, dx = 0.02 m, the probe at the bed reads 256 Pa under rho0 g (h - z) and the wall
+    # force 4.6 % under hydrostatic: validation/standing_wave.py). Measured here (max pressure
+    # error, carried probes / plain Shepard; largest speed): 0.5 dx 5.3 % / 6.5 %, 0.016 m/s;
+    # 0.4 dx 4.4 / 5.5 %, 0.044 m/s; 0.3 dx 2.7 / 3.6 %, 0.037 m/s (target 0.040)
+    solver, mass0 = tanks.settled_still_tank(width=1.0, depth=0.4, dx=0.02,
+                                             barrier_range_dx=0.3)
+    metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
+    print(f"still tank, barrier 0.3 dx: max relative pressure error "
+          f"{metrics.max_pressure_error:.4f} (plain {metrics.max_pressure_error_plain:.4f}), "
+          f"max speed {metrics.max_speed:.4f} m/s")
+    assert metrics.max_pressure_error < 0.03
+    assert metrics.max_speed < 0.02 * metrics.reference_speed
+    assert metrics.surface_level == pytest.approx(0.4 - 0.01, abs=0.005)
+    assert abs(metrics.zero_pressure_level - metrics.surface_level) < 0.5 * 0.02
+    assert metrics.escaped == 0 and metrics.crossed_walls == 0
+    assert np.array_equal(np.sort(solver.mass), mass0)
+
+
 def test_particle_shifting_moves_only_interior_particles_down_the_concentration_gradient():
     from sphflume.sph.equations import shift_particles
 

@@ -45,7 +45,8 @@ def solver_params(scene, max_escaped: int | None = None) -> SolverParams:
         sps_region=box_bounds(phy.sps_region),
         wall_ghost_terms=not classic,
         wall_corner_terms=phy.wall_model == "consistent_corners",
-        barrier_range_dx=SUPPORT * num.h_factor if classic else 0.5,
+        barrier_range_dx=(phy.barrier_range if phy.barrier_range is not None
+                          else SUPPORT * num.h_factor if classic else 0.5),
     )
     if max_escaped is not None:
         kwargs["max_escaped"] = max_escaped

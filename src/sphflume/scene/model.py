@@ -84,6 +84,9 @@ class Physics:
     kernel_correction: bool = True
     kernel_correction_at_surface: bool = False
     wall_model: str = "consistent_corners"
+    #: range of the walls' repulsive barrier in dx (None: the wall model's, 0.5 for the ghost
+    #: wall models, 2h/dx for monaghan_kos); docs/scene.md
+    barrier_range: float | None = None
     settle_time: float = 0.5
     #: where the SPS stress acts (None: everywhere); an OpenBox (defined below)
     sps_region: "OpenBox | None" = None

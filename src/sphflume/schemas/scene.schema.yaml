@@ -88,6 +88,12 @@ properties:
         enum: [consistent, consistent_corners, monaghan_kos]
         default: consistent_corners
         description: "consistent_corners: repulsive barrier within dx/2 plus ghost wall terms, corner-aware at convex corners (blocks, berm edge); consistent: the same with straight-wall ghost terms everywhere (the default until 2026-12-20); monaghan_kos: the classic 2h repulsive force only (SPHysics, the paper)"
+      barrier_range:
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        maximum: 4
+        default: null
+        description: "range of the walls' repulsive barrier in dx (null: the wall model's, 0.5 dx for the ghost wall models, 2h for monaghan_kos); a particle at rest dx/2 from a wall is at its edge, so with 0.5 the barrier carries part of the bottom rows' weight (still tank, dx = 0.02 m: pressure within 5.3 %; 0.3: 2.7 %); docs/scene.md"
       settle_time: {type: number, minimum: 0, default: 0.5, description: "damped relaxation of the initial lattice before t = 0, s"}
       sps_region:
         description: "the SPS turbulence stress acts only on fluid particles inside this box, m (null = everywhere, the paper); outside it the SPS terms cost nothing; docs/scene.md"
