@@ -181,6 +181,17 @@ def test_still_tank_pressure_is_hydrostatic(settled_tank):
     assert abs(metrics.zero_pressure_level - metrics.surface_level) < 0.5 * 0.02
 
 
+def assert_hydrostatic_at_rest(metrics, solver, mass0):
+    """Issue #3's still-tank pressure target (3 %) with the surface at the top particle row and
+    the fitted zero-pressure level within dx/2 of it; nothing escaped or crossed a wall, and
+    the masses unchanged (dx = 0.02 m, depth 0.4 m)."""
+    assert metrics.max_pressure_error < 0.03
+    assert metrics.surface_level == pytest.approx(0.4 - 0.01, abs=0.005)
+    assert abs(metrics.zero_pressure_level - metrics.surface_level) < 0.5 * 0.02
+    assert metrics.escaped == 0 and metrics.crossed_walls == 0
+    assert np.array_equal(np.sort(solver.mass), mass0)
+
+
 def test_still_tank_pressure_is_hydrostatic_with_the_renormalised_diffusion():
     # the density diffusion less the linear part of rho_b - rho_a (Antuono et al. 2010), so
     # that it leaves the surface's non-hydrostatic density alone. Measured: 2.7 % (plain
@@ -194,11 +205,7 @@ def test_still_tank_pressure_is_hydrostatic_with_the_renormalised_diffusion():
     print(f"still tank, renormalised diffusion: max relative pressure error "
           f"{metrics.max_pressure_error:.4f} (plain {metrics.max_pressure_error_plain:.4f}), "
           f"max speed {metrics.max_speed:.4f} m/s")
-    assert metrics.max_pressure_error < 0.03
-    assert metrics.surface_level == pytest.approx(0.4 - 0.01, abs=0.005)
-    assert abs(metrics.zero_pressure_level - metrics.surface_level) < 0.5 * 0.02
-    assert metrics.escaped == 0 and metrics.crossed_walls == 0
-    assert np.array_equal(np.sort(solver.mass), mass0)
+    assert_hydrostatic_at_rest(metrics, solver, mass0)
 
 
 def test_still_tank_pressure_is_hydrostatic_with_a_shorter_barrier():
@@ -215,12 +222,8 @@ def test_still_tank_pressure_is_hydrostatic_with_a_shorter_barrier():
     print(f"still tank, barrier 0.3 dx: max relative pressure error "
           f"{metrics.max_pressure_error:.4f} (plain {metrics.max_pressure_error_plain:.4f}), "
           f"max speed {metrics.max_speed:.4f} m/s")
-    assert metrics.max_pressure_error < 0.03
     assert metrics.max_speed < 0.02 * metrics.reference_speed
-    assert metrics.surface_level == pytest.approx(0.4 - 0.01, abs=0.005)
-    assert abs(metrics.zero_pressure_level - metrics.surface_level) < 0.5 * 0.02
-    assert metrics.escaped == 0 and metrics.crossed_walls == 0
-    assert np.array_equal(np.sort(solver.mass), mass0)
+    assert_hydrostatic_at_rest(metrics, solver, mass0)
 
 
 def test_particle_shifting_moves_only_interior_particles_down_the_concentration_gradient():
