@@ -1,5 +1,5 @@
-"""validation/standing_wave.py: its scene, its wall-elevation fit and its table on a synthetic
-standing wave whose wall force is known."""
+"""validation/standing_wave.py: its scene and its tables on a synthetic standing wave whose wall
+force is known and on synthetic still-water probes."""
 import importlib.util
 import math
 from pathlib import Path
@@ -40,24 +40,19 @@ def test_the_scene_has_both_panels_on_the_end_wall(script, tmp_path):
         (p.name, p.start, p.offset) for p in scene.force_panels]
 
 
-def test_the_wall_elevation_fit_recovers_a_partial_standing_wave(script):
-    k = 3.1
-    s = np.array([0.08, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3])
-    incident, reflected = 0.03 * np.exp(0.4j), 0.027 * np.exp(0.9j)
-    z = incident * np.exp(1j * k * s) + reflected * np.exp(-1j * k * s)
-    assert script.wall_elevation(s, z, k) == pytest.approx(incident + reflected, abs=1e-12)
-
-
 def test_the_table_reads_a_known_wall_force_against_linear_theory(script, tmp_path):
-    # a standing wave of amplitude a at the wall, eta = a cos(k s) cos(omega t), and wall forces
-    # hydrostatic + ratio x theory x cos(omega t) (+ a second harmonic the fit must ignore)
-    dx, a = 0.02, 0.05
+    # a partial standing wave (incident A, reflected B, s the distance from the wall), its
+    # amplitude at the wall a = |A + B|, and wall forces hydrostatic + ratio x theory x
+    # cos(omega t) (+ a second harmonic the fit must ignore)
+    dx, incident, reflected = 0.02, 0.026 * np.exp(0.4j), 0.024 * np.exp(0.9j)
+    a = abs(incident + reflected)
     k = float(wavenumber(script.PERIOD, script.DEPTH))
     omega = 2 * math.pi / script.PERIOD
     t = np.arange(0.0, script.END_TIME + 1e-9, 1e-3)
     length = round(script.LENGTH / dx) * dx
     s = np.array((2 * dx,) + script.WALL_GAUGES)
-    eta = a * np.cos(k * s)[:, None] * np.cos(omega * t)[None, :]
+    z_gauges = incident * np.exp(1j * k * s) + reflected * np.exp(-1j * k * s)
+    eta = np.real(z_gauges[:, None] * np.exp(1j * omega * t)[None, :])
     theory = 1000.0 * 9.81 * a * math.tanh(k * script.DEPTH) / k
     hydro = 0.5 * 1000.0 * 9.81 * script.DEPTH ** 2
     ratios = {"wall": 0.93, "wall_1dx": 1.04}

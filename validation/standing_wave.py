@@ -12,9 +12,9 @@ fluid, the default before 2026-12-24). Over a window of whole periods, per run a
   theory from the measured elevation at the wall: F1 = rho0 g |eta_w| tanh(k h) / k (the
   pressure of linear waves, p = rho0 g eta cosh k(z + h) / cosh k h, integrated over the
   depth; Dean & Dalrymple 1991, ch. 4). |eta_w| comes from gauges 2 dx ... 0.3 m in front of
-  the wall, fitted as an incident and a reflected wave, Z(s) = A exp(i k s) + B exp(-i k s)
-  (s the distance from the wall), Z_w = A + B: it holds whatever the wave lost on its way,
-  so the ratio tests the pressure reading, not the wave making;
+  the wall, separated into an incident and a reflected wave (Mansard & Funke 1980,
+  waves.reflection.separate) whose envelope is evaluated at the wall: it holds whatever the
+  wave lost on its way, so the ratio tests the pressure reading, not the wave making;
 - the mean force over the window and before the wave reaches the wall (0.3-1.2 s) against the
   hydrostatic force (a standing wave raises the mean force by a second-order amount:
   reported, not judged);
@@ -48,6 +48,7 @@ import yaml
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+from face_probes import PANELS, add_1dx_panel  # noqa: E402  (the face panel and its 1 dx copy)
 from time_step import run_scene  # noqa: E402  (sphflume run, one thread, --resume, run.log)
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.06, 1.3
@@ -56,7 +57,6 @@ END_TIME = 13.0
 PERIODS_IN_WINDOW = 4              #: the window: the last 4 periods of the run
 WALL_GAUGES = (0.05, 0.1, 0.15, 0.2, 0.25, 0.3)   #: m from the wall (and 2 dx)
 DX = (0.03, 0.02, 0.014, 0.01)
-PANELS = ("wall", "wall_1dx")
 LOWPASS_HZ = 10.0
 #: s: before anything the paddle makes reaches the wall (2.5 m at sqrt(g h) = 1.79 m/s: 1.4 s)
 STILL_WINDOW = (0.3, 1.2)
@@ -90,8 +90,9 @@ def write_case(where: Path, dx: float, still: bool = False) -> Path:
     doc = yaml.safe_load(path.read_text())
     crest = max(z for _, z in doc["walls"][0]["vertices"])
     panel = {"name": "wall", "start": [length, 0.0], "end": [length, crest], "offset": 0.0}
-    doc["force_panels"] = [panel, dict(panel, name="wall_1dx", offset=dx)]
+    doc["force_panels"] = [panel]
     path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    add_1dx_panel(path, dx)
     return path
 
 
@@ -105,14 +106,6 @@ def run_case(out: Path, dx: float, still: bool = False) -> Path:
     return where
 
 
-def wall_elevation(distance, amplitudes, k: float) -> complex:
-    """Z_w = A + B of the least-squares fit Z(s) = A exp(i k s) + B exp(-i k s) (m)."""
-    s = np.asarray(distance, dtype=float)
-    design = np.column_stack([np.exp(1j * k * s), np.exp(-1j * k * s)])
-    (a, b), *_ = np.linalg.lstsq(design, np.asarray(amplitudes, dtype=complex), rcond=None)
-    return complex(a + b)
-
-
 def linear_force_amplitude(elevation_amplitude: float, k: float, depth: float,
                            rest_density: float = 1000.0, g: float = 9.81) -> float:
     """Dynamic wall force amplitude of linear waves, rho0 g |eta_w| tanh(k h) / k (N/m).
@@ -123,16 +116,12 @@ def linear_force_amplitude(elevation_amplitude: float, k: float, depth: float,
     return rest_density * g * elevation_amplitude * math.tanh(k * depth) / k
 
 
-def lowpass(t, f, cutoff_hz: float) -> np.ndarray:
-    from scipy.signal import butter, sosfiltfilt
-
-    fs = 1.0 / float(np.median(np.diff(t)))
-    return sosfiltfilt(butter(4, cutoff_hz, fs=fs, output="sos"), f)
-
-
 def case_rows(where: Path, dx: float) -> list[dict]:
+    from sphflume.analysis.case import uniform_series
+    from sphflume.analysis.peaks import lowpass
     from sphflume.waves.coupling import harmonic_amplitudes
     from sphflume.waves.dispersion import wavenumber
+    from sphflume.waves.reflection import complex_amplitudes, separate
 
     k = float(wavenumber(PERIOD, DEPTH))
     lo, hi = window()
@@ -140,12 +129,13 @@ def case_rows(where: Path, dx: float) -> list[dict]:
         t = ds.time.values
         inside = (t >= lo) & (t < hi)   # whole periods: half open
         still = (t >= STILL_WINDOW[0]) & (t < STILL_WINDOW[1])
-        length = float(ds.gauge_x.values.max() + 2.0 * dx)
-        distance = length - ds.gauge_x.values
+        x_gauges = ds.gauge_x.values
+        length = float(x_gauges.max() + 2.0 * dx)
         eta = ds.gauge_elevation.values[:, inside]
+        eta_wall = 0.5 * separate(eta, x_gauges, t[inside], PERIOD, DEPTH).envelope_height_at(
+            length)
+        gauge_2dx = float(abs(complex_amplitudes(eta, t[inside], PERIOD))[np.argmax(x_gauges)])
         harmonics = [n / PERIOD for n in (1, 2, 3)]   # fitted together: each its own amplitude
-        z_gauges = harmonic_amplitudes(t[inside], eta, harmonics)[:, 0]
-        eta_wall = abs(wall_elevation(distance, z_gauges, k))
         theory = linear_force_amplitude(eta_wall, k, DEPTH)
         names = [str(p) for p in ds.panel.values]
         hydro = float(ds.hydrostatic_force.values[names.index("wall")])
@@ -153,14 +143,16 @@ def case_rows(where: Path, dx: float) -> list[dict]:
         for panel in PANELS:
             force = ds.wall_force.values[names.index(panel)].astype(float)
             f1, f2, _ = np.abs(harmonic_amplitudes(t[inside], force[inside], harmonics)[0])
-            smooth = lowpass(t, force, LOWPASS_HZ)[inside]
-            tw = t[inside]
+            tu, fu = uniform_series(t, force)   # the solver's sampling is uniform to a step
+            smooth = lowpass(fu, tu, LOWPASS_HZ)
+            tw = tu[(tu >= lo) & (tu < hi)]
+            smooth = smooth[(tu >= lo) & (tu < hi)]
             maxima = [smooth[(tw >= lo + n * PERIOD) & (tw < lo + (n + 1) * PERIOD)].max()
                       for n in range(PERIODS_IN_WINDOW)]
             rows.append({
                 "dx_m": dx, "panel": panel,
                 "eta_wall_m": eta_wall,
-                "gauge_2dx_amplitude_m": float(abs(z_gauges[np.argmin(distance)])),
+                "gauge_2dx_amplitude_m": gauge_2dx,
                 "mean_elevation_m": float(eta.mean()),
                 "force_amplitude_N_per_m": f1,
                 "linear_theory_N_per_m": theory,
