@@ -45,6 +45,8 @@ def solver_params(scene, max_escaped: int | None = None) -> SolverParams:
         sps_region=box_bounds(phy.sps_region),
         wall_ghost_terms=not classic,
         wall_corner_terms=phy.wall_model == "consistent_corners",
+        ghost_row_sum=phy.ghost_row_sum,
+        concave_corner_terms=phy.concave_corner_terms,
         barrier_range_dx=(phy.barrier_range if phy.barrier_range is not None
                           else SUPPORT * num.h_factor if classic else 0.5),
     )

@@ -327,6 +327,12 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
     physics = _replace(physics, shepard_every=int(physics.shepard_every),  # 30.0 is an integer
                        sps_region=_resolve_open_box("physics.sps_region",
                                                     physics.sps_region, errors))
+    if physics.concave_corner_terms and physics.wall_model != "consistent_corners":
+        errors.append(f"physics.concave_corner_terms: true needs physics.wall_model "
+                      f"consistent_corners, got {physics.wall_model!r} (allowed: false with it)")
+    if physics.ghost_row_sum and physics.wall_model == "monaghan_kos":
+        errors.append("physics.ghost_row_sum: true has no ghost terms to sum with "
+                      "physics.wall_model 'monaghan_kos' (allowed: false with it)")
     walls = _resolve_walls(data["walls"], errors)
     blocks = _resolve_blocks(data.get("blocks", []), dx, h, errors, notes)
     if errors:

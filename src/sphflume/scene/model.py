@@ -87,6 +87,10 @@ class Physics:
     #: range of the walls' repulsive barrier in dx (None: the wall model's, 0.5 for the ghost
     #: wall models, 2h/dx for monaghan_kos); docs/scene.md
     barrier_range: float | None = None
+    #: ghost rows summed over a mirrored lattice's columns (SolverParams.ghost_row_sum)
+    ghost_row_sum: bool = False
+    #: right-angle concave corners' ghost terms (SolverParams.concave_corner_terms)
+    concave_corner_terms: bool = False
     settle_time: float = 0.5
     #: where the SPS stress acts (None: everywhere); an OpenBox (defined below)
     sps_region: "OpenBox | None" = None

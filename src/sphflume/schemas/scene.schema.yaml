@@ -94,6 +94,8 @@ properties:
         maximum: 4
         default: null
         description: "range of the walls' repulsive barrier in dx (null: the wall model's, 0.5 dx for the ghost wall models, 2h for monaghan_kos); a particle at rest dx/2 from a wall is at its edge, so with 0.5 the barrier carries part of the bottom rows' weight (still tank, dx = 0.02 m: pressure within 5.3 %; 0.3: 2.7 %); docs/scene.md"
+      ghost_row_sum: {type: boolean, default: false, description: "sum the ghost wall terms' rows over the columns of the fluid lattice mirrored about the wall instead of integrating them along it: a lattice at rest next to a flat wall is balanced exactly (the integral is 1.3 % short at dx/2 and leaves the rows pulled into the wall); docs/scene.md"}
+      concave_corner_terms: {type: boolean, default: false, description: "with wall_model consistent_corners: a right-angle concave corner (bed and wall, berm and caisson) carries both segments' ghost terms and takes their shared quadrant off once, instead of a ghost half-plane along the bisector, which pushes the particle in the corner out at about 130 m/s^2 (still tank, dx = 0.02 m); docs/scene.md"}
       settle_time: {type: number, minimum: 0, default: 0.5, description: "damped relaxation of the initial lattice before t = 0, s"}
       sps_region:
         description: "the SPS turbulence stress acts only on fluid particles inside this box, m (null = everywhere, the paper); outside it the SPS terms cost nothing; docs/scene.md"

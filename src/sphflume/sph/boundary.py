@@ -5,7 +5,11 @@ placed along each segment at a spacing close to the requested one (segment ends 
 with the segment's unit normal pointing into the fluid. Corners, seen from the fluid:
 
 - concave (the wall turns towards the fluid, e.g. bottom meeting a vertical wall): the vertex
-  particle gets the bisector normal; both segments' particles act near the corner;
+  particle gets the bisector normal; both segments' particles act near the corner. At a right
+  angle the vertex particle carries the barrier only (``ghost_weight`` 0) and, as
+  ``end_x``, ``end_z``, the first segment's normal with ``end_spacing`` = -spacing (a negative
+  spacing marks the concave vertex): the ghost terms of both segments at the vertex, see
+  equations.fluid_wall_forces;
 - convex (the fluid wraps round the corner, e.g. the crest of a wall or the slope-berm edge):
   a fan of particles at the vertex with normals turning from one segment's normal to the
   next in steps of at most ``fan_step_deg`` (default 10 degrees), so that a fluid particle
@@ -23,6 +27,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+
+#: |sin(turn)| within this of 1: a concave vertex is a right angle (its ghost terms: see
+#: polyline_wall)
+RIGHT_ANGLE_TOLERANCE = 1e-9
 
 
 @dataclass
@@ -131,7 +140,13 @@ def polyline_wall(vertices, spacing: float, fluid_side: str = "left", group: int
         turns_to_fluid = sign * cross > 1e-12
         if abs(cross) <= 1e-12 or turns_to_fluid:
             bx, bz = _unit(nx + n2x, nz + n2z) if abs(nx + n2x) + abs(nz + n2z) > 1e-12 else (nx, nz)
-            add(x1, z1, bx, bz, corner_sp)
+            if turns_to_fluid and abs(abs(cross) - 1.0) < RIGHT_ANGLE_TOLERANCE:
+                # right-angle concave vertex: barrier along the bisector; the ghost terms of
+                # both segments (their share of the vertex's window and the corner's quadrant,
+                # counted by both half-planes, taken off once) in equations.fluid_wall_forces
+                add(x1, z1, bx, bz, corner_sp, ghost=0.0, end=(nx, nz, -corner_sp))
+            else:
+                add(x1, z1, bx, bz, corner_sp)
         else:
             a1 = math.atan2(nz, nx)
             a2 = math.atan2(n2z, n2x)

@@ -64,6 +64,7 @@ from sphflume.sph.kernel import (kernel_gradient_factor, kernel_value, wall_end_
                                  wall_line_integral)
 from sphflume.sph.neighbours import row_span
 
+SQRT2 = math.sqrt(2.0)
 #: smallest det(M_a) for which the kernel gradient correction is applied (full support: 1;
 #: a particle on a flat wall or free surface about 0.5; at a corner about 0.25)
 CORRECTION_MIN_DET = 0.15
@@ -514,6 +515,22 @@ def drop_expansion_limit(base_rho, rest_density, inv_span):
     return -max(base_rho - rest_density, 0.0) * inv_span
 
 
+@njit(cache=True, inline="always")
+def concave_vertex_weight(psi, psi_other, vertex_spacing, h, ghost_table, end_table):
+    """Ghost weight (1/m) of one segment of a right-angle concave vertex for a particle at
+    distance ``psi`` from that segment's line and ``psi_other`` from the other's (both > 0):
+    the vertex's share of the segment's half-plane, w_v(psi_other) Lambda(psi), less the part
+    of that half-plane beyond the segment's end, Lambda(psi) - F(psi, -psi_other), which the
+    other segment's half-plane holds too (fluid_wall_forces, 2c; kernel.wall_end_integral)."""
+    full = wall_line_integral(psi, h, ghost_table)
+    if full == 0.0:
+        return 0.0
+    lam = wall_end_integral(psi, -psi_other, h, end_table) - full
+    if psi_other < vertex_spacing:
+        lam += 0.5 * (1.0 + math.cos(math.pi * psi_other / vertex_spacing)) * full
+    return lam
+
+
 @njit(cache=True, parallel=True, fastmath=True)
 def fluid_wall_forces(
     n, x, z, u, w, rho, p, c,
@@ -569,6 +586,19 @@ def fluid_wall_forces(
        a spacing off the fluid lattice the weights are those of the exact mirror lattice. E
        vanishes 2h from V, and on a straight wall away from ends nothing changes. Segments
        shorter than 2h are approximate where psi < 0.
+    2c. Right-angle concave vertices (a wall particle with ``wesp`` < 0: the boundary module;
+       n_1 = (wex, wez), n_2 = sqrt(2) n_j - n_1 its two segments' normals, psi_1, psi_2 the
+       particle's distances from their lines): the vertex particle carries the barrier only
+       (wghost = 0) and adds, for each segment, the ghost weight
+           lam_1 = w_v(psi_2) Lambda(psi_1) + F(psi_1, -psi_2) - Lambda(psi_1),
+       w_v(s) = 1/2 (1 + cos(pi s / db_v)) for s < db_v (the vertex's share of segment 1's
+       tangential windows, db_v = -wesp) and Lambda - F the part of segment 1's half-plane of
+       ghosts that lies beyond its end, in the corner's quadrant: both half-planes hold that
+       quadrant, so it is taken off once per segment (for a lattice aligned with both walls the
+       two mirror images coincide there). On such a lattice at rest the particle in the corner
+       is then balanced; with a half-plane along the bisector instead (the default:
+       SolverParams.concave_corner_terms off, the vertex then has wghost = 1 and no ``wesp``)
+       it is pushed out of the corner at 178 m/s^2 (still tank, dx = 0.02 m).
     3. Wall viscosity: the Morris term with the wall particle's velocity, mass ``wall_mass``
        and density rho0.
     4. Drops: the wall terms' continuity (2 and 2b together) does not take a sparse particle
@@ -688,6 +718,25 @@ def fluid_wall_forces(
                     s_pz += ghost_p * lam * nzj
                     s_lx += lam * nxj
                     s_lz += lam * nzj
+                elif end_spacing < 0.0:  # right-angle concave vertex (2c in the docstring)
+                    n1x = wex[j]
+                    n1z = wez[j]
+                    n2x = SQRT2 * nxj - n1x
+                    n2z = SQRT2 * nzj - n1z
+                    psi1 = rx * n1x + rz * n1z
+                    psi2 = rx * n2x + rz * n2z
+                    if psi1 > 0.0 and psi2 > 0.0:
+                        vertex_spacing = -end_spacing
+                        lam1 = concave_vertex_weight(psi1, psi2, vertex_spacing, h, ghost_table,
+                                                     end_table)
+                        lam2 = concave_vertex_weight(psi2, psi1, vertex_spacing, h, ghost_table,
+                                                     end_table)
+                        s_px += ghost_p * (lam1 * n1x + lam2 * n2x)
+                        s_pz += ghost_p * (lam1 * n1z + lam2 * n2z)
+                        s_lx += lam1 * n1x + lam2 * n2x
+                        s_lz += lam1 * n1z + lam2 * n2z
+                        s_drho -= 2.0 * rhoa * (lam1 * (vx * n1x + vz * n1z)
+                                                + lam2 * (vx * n2x + vz * n2z))
                 r = math.sqrt(r2)
                 f = kernel_gradient_factor(r, h)
                 visc = wall_mass * 4.0 * laminar_viscosity * (f * r2) / (

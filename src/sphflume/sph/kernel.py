@@ -79,15 +79,21 @@ def kernel_share_within(distance: float, h: float, n: int = 64) -> float:
     return 1.0 - tail if distance >= 0 else tail
 
 
-def wall_line_integral_table(h_over_dx: float | None = None, n: int = 401) -> np.ndarray:
+def wall_line_integral_table(h_over_dx: float | None = None, n: int = 401,
+                             row_sum: bool = False) -> np.ndarray:
     """Table of lambda(t) = h Lambda(t h), t = psi/h in [0, 2], for the ghost wall terms.
 
     Lambda(psi) is the magnitude of sum_g V_g grad_a W_ag over ghost particles beyond a straight
     wall at distance psi from particle a (it points along the wall normal). With ``h_over_dx``
     the ghosts form the mirror image of a lattice of spacing dx whose first row is dx/2 from the
-    wall (rows at psi + dx/2 + k dx from the particle, spread uniformly along the wall), so a
-    fluid lattice at rest is balanced exactly; without it the ghost region is a continuum (then
-    lambda(0) = 2/pi).
+    wall (rows at psi + dx/2 + k dx from the particle), each row spread uniformly along the
+    wall (its integral) or, with ``row_sum``, its columns at j dx along the wall from the
+    particle (the mirror image of a lattice around it), so that a fluid lattice at rest is
+    balanced exactly: the row integral is 1.3 % smaller at dx/2 from the wall (2.3 % at 3 dx/2;
+    quadratic kernel, h = 1.3 dx), which leaves the rows next to a wall at rest pulled into it
+    by 1.3 % of the ghost term (3.9 m/s^2 on the bottom row of the still tank at dx = 0.02 m,
+    depth 0.4 m; SolverParams.ghost_row_sum). Without ``h_over_dx`` the ghost region is a
+    continuum (then lambda(0) = 2/pi).
     """
     t = np.linspace(0.0, SUPPORT, n)
     sigma = np.linspace(-SUPPORT, SUPPORT, 4001)
@@ -104,14 +110,18 @@ def wall_line_integral_table(h_over_dx: float | None = None, n: int = 401) -> np
         w = np.where(q < SUPPORT, 3.0 / (2.0 * math.pi) * (0.25 * q * q - q + 1.0), 0.0)
         return np.trapezoid(w, sigma, axis=1)
     spacing = 1.0 / h_over_dx  # dx / h
+    reach = int(SUPPORT / spacing) + 1
+    columns = np.arange(-reach, reach + 1) * spacing
     out = np.zeros(n)
     k = 0
     while True:
         dist = t + 0.5 * spacing + k * spacing
         if dist.min() >= SUPPORT:
             break
-        rows = dw_dz(sigma[None, :], dist[:, None])
-        out += spacing * np.trapezoid(rows, sigma, axis=1)
+        if row_sum:
+            out += spacing * spacing * dw_dz(columns[None, :], dist[:, None]).sum(axis=1)
+        else:
+            out += spacing * np.trapezoid(dw_dz(sigma[None, :], dist[:, None]), sigma, axis=1)
         k += 1
     return out
 

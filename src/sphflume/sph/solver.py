@@ -75,6 +75,13 @@ class SolverParams:
     wall_ghost_terms: bool = True       #: pressure-consistent walls (equations.fluid_wall_forces)
     wall_corner_terms: bool = False     #: corner-aware ghost terms at convex corners (with ghosts)
     barrier_range_dx: float = 0.5       #: range of the repulsive barrier in dx (SPHysics: 2h/dx)
+    #: ghost rows summed over the columns of a lattice mirrored about the wall instead of
+    #: integrated along it (kernel.wall_line_integral_table): a lattice at rest is balanced
+    ghost_row_sum: bool = False
+    #: right-angle concave corners carry both segments' ghost terms, their shared quadrant
+    #: once (equations.fluid_wall_forces, 2c; with wall_corner_terms); off: the vertex's
+    #: ghost half-plane along the bisector
+    concave_corner_terms: bool = False
     shepard_every: int = 30             #: Shepard filter period in steps (0: off)
     #: time integration: "predictor_corrector" (Monaghan 1989; the paper) or "verlet" (one rate
     #: evaluation per step; integrator.verlet_step)
@@ -245,7 +252,8 @@ class Solver:
         # the pair loop's raw density-gradient sums (written only for the renormalised form)
         n_raw = n if self._renormalized else 0
         self._raw_grad_x, self._raw_grad_z = np.zeros(n_raw), np.zeros(n_raw)
-        self._ghost_table = wall_line_integral_table(params.h_factor)
+        self._ghost_table = wall_line_integral_table(params.h_factor,
+                                                     row_sum=params.ghost_row_sum)
         # reference truncation of a flat free surface dx/2 above a particle (the blend of the
         # kernel gradient correction, equations.fluid_wall_forces); 0: correction everywhere
         blended = (params.kernel_correction and params.wall_ghost_terms
@@ -272,14 +280,23 @@ class Solver:
         self.dt_previous = 0.0  # Verlet: the last step taken (s), for dt_{n-1} + dt_n
         if params.particle_shifting < 0.0:
             raise ValueError(f"particle_shifting must be >= 0, got {params.particle_shifting!r}")
+        corners = params.wall_ghost_terms and params.wall_corner_terms
         self._wall_ghost_weight = (walls.ghost_weight.astype(np.float64) if params.wall_ghost_terms
                                    else np.zeros(walls.size))
-        corners = params.wall_ghost_terms and params.wall_corner_terms
+        concave = corners and params.concave_corner_terms
+        # a right-angle concave vertex (boundary module) marked by a negative end spacing:
+        # without concave_corner_terms it stands for a piece of wall along its bisector, as at
+        # any other concave vertex
+        concave_vertex = walls.end_spacing < 0.0
+        if params.wall_ghost_terms and not concave:
+            self._wall_ghost_weight[concave_vertex] = 1.0
         self._end_table = (wall_end_integral_table(params.h_factor) if corners
                            else np.zeros((2, 2)))
-        self._wall_end = tuple(np.ascontiguousarray(getattr(walls, f), dtype=np.float64)
+        self._wall_end = tuple(np.array(getattr(walls, f), dtype=np.float64)  # a copy
                                if corners else np.zeros(walls.size)
                                for f in ("end_x", "end_z", "end_spacing"))
+        if corners and not concave:
+            self._wall_end[2][concave_vertex] = 0.0
         self.dudx, self.dudz, self.dwdx, self.dwdz = (np.zeros(n) for _ in range(4))
         self._sps_cells = sps_cells(g, params.sps_region)
         self.xsph_u, self.xsph_w = np.zeros(n), np.zeros(n)
