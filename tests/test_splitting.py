@@ -150,8 +150,10 @@ def test_still_tank_split_continues_stably_near_the_fine_run(tanks):
     # walls is zero about 0.8 dx below the top of the particle volume; the coarse run's 14 %
     # and 24 %). Split in place (relax_time 0) the column rings (acoustic mode, 4 d / c0 =
     # 0.045 s): force std 27 % of hydrostatics over the first 0.1 s, 8 % at the end; with the
-    # default relaxation at frozen density 3.2 % and 2.0 %. The window's mean is within 3 % of
-    # the fine run's: measured 0.5 % (force) / 0.3 % (probe) in place, 1.9 % / 1.4 % relaxed.
+    # default relaxation at frozen density 3.2 % and 2.0 % (2026-12-24: 2.7 % and 1.4 %; with
+    # physics.barrier_range 0.3 3.0 % and 2.6 %, which fails the last check: docs/scene.md).
+    # The window's mean is within 3 % of the fine run's: measured 0.5 % (force) / 0.3 %
+    # (probe) in place, 1.9 % / 1.4 % relaxed (2026-12-24: 1.6 % / 0.7 %).
     assert abs(p_split - p_fine) < 0.03, (p_split, p_fine)
     assert abs(f_split - f_fine) < 0.03, (f_split, f_fine)
     # the ringing decays
