@@ -63,7 +63,9 @@ def test_the_concave_corner_terms_balance_the_particle_in_the_corner():
     # Measured (m/s^2) on the particle at (dx/2, dx/2): the vertex's half-plane along the
     # bisector pushes it out at (+129.6, +122.2); with both segments' ghost terms and their
     # shared quadrant taken off once (+1.2, -6.2); its neighbour along the bed (3 dx/2, dx/2)
-    # (+16.0, +8.0) -> (-0.002, -0.046)
+    # (+16.0, +8.0) -> (-0.002, -0.046). What is left on the corner particle is the hydrostatic
+    # gradient without the kernel correction: det M_a = 0.123 there, under CORRECTION_MIN_DET
+    # (0.15); with 0.10 (a one-off build) it reads (-0.009, -0.044), the interior's residual
     params = dict(ghost_row_sum=True, wall_corner_terms=True)
     x, z, ax, az = lattice_accelerations(concave_corner_terms=True, **params)
     x0, z0, ax0, az0 = lattice_accelerations(**params)

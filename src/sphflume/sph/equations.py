@@ -66,7 +66,9 @@ from sphflume.sph.neighbours import row_span
 
 SQRT2 = math.sqrt(2.0)
 #: smallest det(M_a) for which the kernel gradient correction is applied (full support: 1;
-#: a particle on a flat wall or free surface about 0.5; at a corner about 0.25)
+#: a particle on a flat wall or free surface about 0.5; at a corner about 0.25; the fluid part
+#: for the particle in a right-angle concave corner of a lattice, dx/2 from both walls: 0.123,
+#: so it goes uncorrected: tests/test_wall_balance.py)
 CORRECTION_MIN_DET = 0.15
 #: trace of the fluid part of M_a below which fluid_wall_forces treats a particle as a drop
 SPARSE_TRACE = 0.4
