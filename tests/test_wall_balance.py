@@ -69,9 +69,10 @@ def test_the_concave_corner_terms_balance_the_particle_in_the_corner():
     params = dict(ghost_row_sum=True, wall_corner_terms=True)
     x, z, ax, az = lattice_accelerations(concave_corner_terms=True, **params)
     x0, z0, ax0, az0 = lattice_accelerations(**params)
-    corner = (at(x, z, ax, DX / 2, DX / 2), at(x, z, az, DX / 2, DX / 2) + 0.034)
+    bed_row = at(x, z, az, 0.49, DX / 2)  # the bottom row's own residual mid-tank (-0.034)
+    corner = (at(x, z, ax, DX / 2, DX / 2), at(x, z, az, DX / 2, DX / 2) - bed_row)
     before = (at(x0, z0, ax0, DX / 2, DX / 2), at(x0, z0, az0, DX / 2, DX / 2))
-    beside = (at(x, z, ax, 1.5 * DX, DX / 2), at(x, z, az, 1.5 * DX, DX / 2) + 0.034)
+    beside = (at(x, z, ax, 1.5 * DX, DX / 2), at(x, z, az, 1.5 * DX, DX / 2) - bed_row)
     print(f"corner particle ({corner[0]:+.2f}, {corner[1]:+.2f}) against ({before[0]:+.1f}, "
           f"{before[1]:+.1f}); beside it ({beside[0]:+.3f}, {beside[1]:+.3f}) m/s^2")
     assert math.hypot(*before) > 100.0
