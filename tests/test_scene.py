@@ -62,7 +62,9 @@ def test_breakwater_dimensions(breakwater):
         assert np.min(np.hypot(v[:, 0] - point[0], v[:, 1] - point[1])) < 1e-12, point
     assert v[0, 0] < -0.5 * breakwater.make_paddle().stroke  # bed runs behind the paddle
     assert breakwater.shepard_region.x_min == pytest.approx(3.8915)
-    assert breakwater.paddle.x0 == 0.0 and breakwater.paddle.depth == pytest.approx(0.326)
+    # the paddle rests on the lattice line nearest x = 0 that has the caisson face on one too
+    assert breakwater.paddle.x0 == pytest.approx(0.003, abs=1e-12)
+    assert breakwater.paddle.depth == pytest.approx(0.326)
     assert breakwater.water_level == pytest.approx(0.326)
     assert breakwater.numerics.reference_depth == pytest.approx(0.326)
     assert breakwater.numerics.sound_speed == pytest.approx(16 * math.sqrt(9.81 * 0.326))
@@ -91,7 +93,8 @@ def test_breakwater_force_panel_and_gauges(breakwater):
         1000 * 9.81 * 0.145**2 / 2, rel=1e-12)
     names = {g.name: g.x for g in breakwater.gauges}
     L = wavelength(1.3, 0.326)
-    assert names["g_1L"] == pytest.approx(L) and "g_2L" not in names  # 2L = 4.05 m > toe
+    x0 = breakwater.paddle.x0  # one wavelength from the paddle; 2L = 4.05 m > toe
+    assert names["g_1L"] == pytest.approx(x0 + L) and "g_2L" not in names
     assert names["toe"] == pytest.approx(3.62)
     assert names["ref_2"] - names["ref_1"] == pytest.approx(L / 10)
     assert names["ref_3"] - names["ref_1"] == pytest.approx(L / 4)
@@ -102,17 +105,24 @@ def test_breakwater_fluid_lattice(breakwater):
     p = breakwater.fluid_particles()
     dx = 0.01
     dist = min_wall_distance(breakwater, p.x, p.z)
-    # cell-centred lattice: x, z are (i + 1/2) dx, except the nodes that were nearer than dx/2
-    # to a wall off the lattice lines (slope, berm) and were pushed out to dx/2 from it
-    on_lattice = (np.isclose(np.round(p.x / dx - 0.5), p.x / dx - 0.5, atol=1e-9)
+    # the lattice and the paddle are shifted in x so that the caisson face (x = 4.363 m) lies
+    # on a boundary between the lattice's cells: 3 mm at dx = 0.01 m
+    x0, z0 = breakwater.numerics.lattice_origin
+    assert (x0, z0) == (pytest.approx(0.003, abs=1e-12), 0.0)
+    assert breakwater.paddle.x0 == x0
+    # cell-centred lattice: x, z are x0 + (i + 1/2) dx, (j + 1/2) dx, except the nodes that
+    # were nearer than dx/2 to a wall off the lattice lines (slope, berm) and were pushed out
+    # to dx/2 from it
+    on_lattice = (np.isclose(np.round((p.x - x0) / dx - 0.5), (p.x - x0) / dx - 0.5, atol=1e-9)
                   & np.isclose(np.round(p.z / dx - 0.5), p.z / dx - 0.5, atol=1e-9))
     pushed = ~on_lattice
     assert 0 < pushed.sum() < 40
     assert np.allclose(dist[pushed], 0.5 * dx, rtol=1e-6)
-    assert np.all(p.x[pushed] > 3.62)  # only on the mound: the bed and paddle face are lattice lines
-    assert p.x.min() == pytest.approx(0.005) and p.z.min() == pytest.approx(0.005)
+    assert np.all(p.x[pushed] > 3.62)  # only on the mound: the bed, the paddle face and the
+    # caisson face are lattice lines
+    assert p.x.min() == pytest.approx(x0 + 0.005) and p.z.min() == pytest.approx(0.005)
     assert p.z.max() == pytest.approx(0.325)  # cell [0.32, 0.33] has its centre below 0.326
-    assert p.x.max() < 4.363
+    assert p.x.max() == pytest.approx(4.363 - 0.5 * dx)  # dx/2 from the face, not pushed
     # nothing inside the mound, everything at least dx/2 from every wall and the paddle face
     assert dist.min() >= 0.5 * dx * (1 - 1e-6)
     assert np.any(np.abs(dist - 0.5 * dx) < 1e-12)

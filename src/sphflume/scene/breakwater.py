@@ -56,6 +56,20 @@ def _merge(base: dict, override: dict | None) -> dict:
     return out
 
 
+def face_on_lattice_offset(x_face: float, dx: float) -> float:
+    """x of the fluid lattice's origin (m, within dx/2 of 0) that puts a vertical wall at
+    ``x_face`` on a boundary between lattice cells, so that the column beside it starts dx/2
+    from it, like the rows over the bed. The breakwater rests its paddle there too.
+
+    Off the cell boundaries the column nearest the face is pushed out to the clearance (dx/2,
+    ``scene.lattice``), closer than dx to its neighbour: at dx = 0.02 m the caisson face
+    (x = 4.363 m) is 0.15 dx off, and that denser column reads the still-water wall force
+    +3.5 % over 0.3-2 s against -0.03 % on the lattice (docs/scene.md, ``lattice_origin``).
+    """
+    offset = x_face - dx * round(x_face / dx)
+    return round(offset, 12) + 0.0
+
+
 def _behind_paddle(height, period, depth, dx, h_factor, g=9.81) -> float:
     """Bed length behind the paddle rest position: one full stroke S plus 4 h (m).
 
@@ -128,6 +142,11 @@ def composite_breakwater(
     1}``) to lay fixed rectangular blocks on the slope and the berm (none by default).
     ``refinement`` (e.g. ``{"split_time": 5.0, "daughters": 4}``) splits the particles during
     the run; the gauges, probes and panel above are then laid out for the fine spacing.
+    The paddle's rest position and the fluid lattice's origin are moved together (by less than
+    dx/2 in x, :func:`face_on_lattice_offset`) so that both the paddle face and the caisson face
+    lie on boundaries between lattice cells, dx/2 from the first and last columns of water,
+    unless ``numerics`` gives ``lattice_origin`` (the paddle then rests at x = 0). The gauges
+    one and two wavelengths from the paddle move with it; the structure does not.
     """
     dims = breakwater_dimensions(toe_x, mound_height, slope, berm_width, wall_crest)
     x_wall = dims["x_wall"]
@@ -137,9 +156,13 @@ def composite_breakwater(
     if not wall_crest > d:
         raise ValueError(f"wall_crest = {wall_crest} m must be above d = {d} m")
     num = _merge({"dx": dx, "h_factor": DEFAULT_H_FACTOR}, numerics)
+    x_paddle = 0.0  # the paddle's rest position
+    if "lattice_origin" not in num:
+        x_paddle = face_on_lattice_offset(x_wall, float(num["dx"]))
+        num["lattice_origin"] = [x_paddle, 0.0]
     g = float(num.get("gravity", 9.81))
     length = float(wavelength(T, d, g))
-    x_back = -_behind_paddle(H, T, d, num["dx"], num["h_factor"], g)
+    x_back = x_paddle - _behind_paddle(H, T, d, num["dx"], num["h_factor"], g)
     dm = _measurement_dx(num["dx"], refinement)  # spacing the measurements are laid out for
     x_rear = x_wall + caisson_width
     vertices = [[x_back, 0.0], [toe_x, 0.0], [dims["x_slope_top"], mound_height],
@@ -153,9 +176,9 @@ def composite_breakwater(
     else:
         vertices += [[x_rear, wall_crest]]
 
-    gauges = [{"name": "g_1L", "x": length}]
-    if 2.0 * length < toe_x:
-        gauges.append({"name": "g_2L", "x": 2.0 * length})
+    gauges = [{"name": "g_1L", "x": x_paddle + length}]
+    if x_paddle + 2.0 * length < toe_x:
+        gauges.append({"name": "g_2L", "x": x_paddle + 2.0 * length})
     x13 = toe_x - reflection_offset
     x_r = x13 - 0.25 * length
     if x_r > 0.5 * length:
@@ -180,9 +203,9 @@ def composite_breakwater(
         "physics": _merge({"sps": True, "shepard_every": 30, "xsph_epsilon": 0.0,
                            "viscosity": 1.0e-6}, physics),
         "walls": [{"name": "breakwater", "vertices": vertices, "fluid_side": "left"}],
-        "fluid": [{"type": "fill", "name": "water", "level": d, "x_min": 0.0,
+        "fluid": [{"type": "fill", "name": "water", "level": d, "x_min": x_paddle,
                    "x_max": x_wall}],
-        "paddle": {"x0": 0.0, "z_min": 0.0, "z_max": max(wall_crest, d + 2.0 * H),
+        "paddle": {"x0": x_paddle, "z_min": 0.0, "z_max": max(wall_crest, d + 2.0 * H),
                    "wave": {"height": H, "period": T, "ramp_time": 2.0 * T,
                             "absorption": absorption, "drift_time": DEFAULT_DRIFT_PERIODS * T}},
         "gauges": gauges,
