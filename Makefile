@@ -48,7 +48,8 @@ validate: $(STAMP)
 	$(BIN)/python validation/lone_particles.py --run; g=$$?; \
 	$(BIN)/python validation/face_probes.py --run --jobs 2; h=$$?; \
 	$(BIN)/python validation/standing_wave.py --run --jobs 2; i=$$?; \
-	exit $$((a || b || c || d || e || f || g || h || i))
+	$(BIN)/python validation/still_tank_spread.py --run --jobs 2; j=$$?; \
+	exit $$((a || b || c || d || e || f || g || h || i || j))
 
 clean:
 	rm -rf results/study results/cases results/tables results/figures results/logs .snakemake

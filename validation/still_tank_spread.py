@@ -6,7 +6,7 @@ the tank's width (0.96 / 0.98 / 1.0 / 1.04 m) and the run time before the metric
 different particle arrangement in each, and the check reads one probe line: the spread of
 its maximum relative pressure error over the six is the check's noise.
 
-    python validation/still_tank_spread.py --run --jobs 2   # 12 runs of ~65 s, one thread each
+    python validation/still_tank_spread.py --run --jobs 2   # 24 runs of ~65 s, one thread each
     python validation/still_tank_spread.py                   # tabulate and plot what --out holds
 
 Writes, under --out (default validation/out/still_tank_spread): one JSON per run,
@@ -23,18 +23,19 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 HERE = Path(__file__).resolve().parent
 
 #: (width m, run time s) of the set-ups; (1.0, 2.0) is the test's
 SETUPS = ((1.0, 2.0), (1.0, 1.6), (1.0, 2.4), (0.96, 2.0), (1.04, 2.0), (0.98, 2.2))
-#: wall models (SolverParams fields): the default and the one before 2026-12-24
+#: wall models (SolverParams fields): the default and the wall options of docs/scene.md
 MODELS = {
     "default": {},
-    "before_2026-12-24": dict(barrier_range_dx=0.5, ghost_row_sum=False,
-                              concave_corner_terms=False, wall_corner_terms=False),
+    "barrier_range_0.3": dict(barrier_range_dx=0.3),
+    "ghost_row_sum": dict(ghost_row_sum=True),
+    "all_three": dict(barrier_range_dx=0.3, ghost_row_sum=True, wall_corner_terms=True,
+                      concave_corner_terms=True),
 }
 PRESSURE_TARGET = 0.03   # issue #3: within 3 % below the top two rows
 SPEED_TARGET = 0.02      # issue #3: max speed under 2 % of sqrt(g h)
@@ -105,7 +106,7 @@ def plot(df: pd.DataFrame, out: Path) -> None:
     for k, (model, g) in enumerate(df.groupby("model")):
         label = [f"{w:g} m, {t:g} s" for w, t in zip(g.width_m, g.run_time_s)]
         ax.scatter(100 * g.max_pressure_error, 100 * g.speed_ratio, label=model, s=40,
-                   marker="os"[k % 2])
+                   marker="osD^"[k % 4])
         for xv, yv, text in zip(100 * g.max_pressure_error, 100 * g.speed_ratio, label):
             ax.annotate(text, (xv, yv), fontsize=6, xytext=(3, 3), textcoords="offset points")
     ax.axvline(100 * PRESSURE_TARGET, color="0.5", ls="--", lw=0.8)
