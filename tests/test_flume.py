@@ -40,7 +40,9 @@ def test_still_water_wall_force_is_hydrostatic(still_run):
     # (0.2 s windows, 4 s runs): the corner-aware walls (default) swing +6.5 ... -4.9 % with the
     # seiche, +5.9 % over 0.3-1 s, +2.9 % over 0.3-2 s and -0.1 % over 0.3-4 s (probes 1 dx
     # into the fluid; on the face, the default since 2026-12-24: +5.4 / +3.5 / -0.15 %), the wall
-    # gauge's mean following the force (+6.0 mm over 0.3-1 s); the straight-wall ghost terms
+    # gauge's mean following the force (+6.0 mm over 0.3-1 s); with the paddle and the caisson
+    # face on the lattice's cell boundaries (the generator's default since 2026-12-24; the face
+    # was 0.15 dx off) +0.15 / +0.06 / -3.2 %; the straight-wall ghost terms
     # ('consistent') +0.3 / -1.6 / -6.1 % and -13.6 % over 3.2-3.4 s: their berm edge (a convex
     # corner) pushes the water off the berm (-27 Pa below hydrostatics there after the
     # settle). History of the 0.3-1 s mean: -14 % with the kernel gradient correction applied
