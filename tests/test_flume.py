@@ -97,6 +97,8 @@ def test_still_water_paddle_gauge_reads_zero(still_run):
     # still water reads 0 there (the datum is subtracted) and its reference is 0 (H = 1e-6 m)
     ds = still_run
     assert ds.attrs["paddle_gauge_distance_m"] == pytest.approx(2 * ds.attrs["dx_m"])
+    # the paddle rests on the lattice's cell boundary nearest x = 0 (3 mm at dx = 0.02 m)
+    assert ds.attrs["paddle_rest_x_m"] == pytest.approx(0.003, abs=1e-12)
     eta = ds.paddle_gauge_elevation.values
     assert abs(eta[0]) < 1e-12  # the first sample is the settled state the datum was read on
     assert np.all(np.abs(eta) < 0.003)

@@ -460,6 +460,7 @@ class FlumeRun:
         }
         if self.paddle is not None:
             meta["paddle_gauge_distance_m"] = self._paddle_gauge_distance()
+            meta["paddle_rest_x_m"] = float(sc.paddle.x0)
         if self.refinement is not None:
             meta.update(self._refinement_metadata())
         if sc.paddle is not None:

@@ -468,7 +468,7 @@ class SeriesRecorder:
                                {"long_name": "pressure probe index", "units": "1"})
             coords["probe_x"] = ("probe", self.probe_x.copy(),
                                  {"units": "m", "long_name": "probe x position "
-                                  "(horizontal, from the paddle rest position)"})
+                                  "(horizontal, the scene's x)"})
             coords["probe_z"] = ("probe", self.probe_z.copy(),
                                  {"units": "m", "long_name": "probe z position "
                                   "(vertical, from the bottom reference)"})
@@ -483,7 +483,7 @@ class SeriesRecorder:
                                {"long_name": "free-surface gauge name", "units": "1"})
             coords["gauge_x"] = ("gauge", self.gauge_x.copy(),
                                  {"units": "m", "long_name": "gauge x position "
-                                  "(from the paddle rest position)"})
+                                  "(the scene's x)"})
 
         if self._sizes["block"]:
             coords["block"] = ("block", self.blocks.astype(object),

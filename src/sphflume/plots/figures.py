@@ -215,7 +215,7 @@ def domain_sketch(scene_yaml, out, *, title="Numerical flume", note_text=None):
                 va="bottom", fontsize=7)
     ax.set_xlim(min(v[:, 0].min() for v in walls) - 0.05, x_end + 0.05)
     ax.set_ylim(z_base, ztop * 1.45)
-    ax.set_xlabel("x from the paddle rest position (m)")
+    ax.set_xlabel("x (m; the paddle rests within dx/2 of 0)")
     ax.set_ylabel("z above the flume bed (m)")
     ax.set_title(f"{title}: {scene.name}, dx = {scene.numerics.dx:g} m "
                  f"(vertical scale exaggerated)")
