@@ -170,7 +170,9 @@ def test_still_tank_is_at_rest(settled_tank):
     "its largest error is near the surface (2h below the top row), where it diffuses the "
     "non-hydrostatic part of the density that the free surface leaves; the renormalised form "
     "passes (test below). The bottom rows sit at the edge of the dx/2 barrier, which carries "
-    "part of their weight (particle pressures 140 / 80 / 30 Pa low in the bottom three rows)"))
+    "part of their weight (particle pressures 140 / 80 / 30 Pa low in the bottom three rows). "
+    "Over six set-ups (tank width 0.96-1.04 m, run 1.6-2.4 s; validation/still_tank_spread.py) "
+    "the error is 1.9-5.8 %, median 4.5 %: the check's own noise is a few points"))
 def test_still_tank_pressure_is_hydrostatic(settled_tank):
     solver, _ = settled_tank
     metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
@@ -221,7 +223,9 @@ def test_still_tank_pressure_is_hydrostatic_with_a_shorter_barrier():
     # flume, dx = 0.02 m, the probe at the bed reads 256 Pa under rho0 g (h - z) and the wall
     # force 4.6 % under hydrostatic: validation/standing_wave.py). Measured here (max pressure
     # error, carried probes / plain Shepard; largest speed): 0.5 dx 5.3 % / 6.5 %, 0.016 m/s;
-    # 0.4 dx 4.4 / 5.5 %, 0.044 m/s; 0.3 dx 2.7 / 3.6 %, 0.037 m/s (target 0.040)
+    # 0.4 dx 4.4 / 5.5 %, 0.044 m/s; 0.3 dx 2.7 / 3.6 %, 0.037 m/s (target 0.040). This set-up
+    # only: over six (validation/still_tank_spread.py) 0.3 dx reads 1.5-6.2 % (median 2.6 %),
+    # within 3 % in four, both targets in three
     solver, mass0, metrics = settled_tank_metrics(barrier_range_dx=0.3)
     print(f"still tank, barrier 0.3 dx: max relative pressure error "
           f"{metrics.max_pressure_error:.4f} (plain {metrics.max_pressure_error_plain:.4f}), "

@@ -28,7 +28,8 @@ def test_the_medians_and_the_counts_within_the_targets(tmp_path):
     df = script.tabulate(tmp_path)
     assert len(df) == 6 and int(df.pressure_ok.sum()) == 3 and int(df.speed_ok.sum()) == 4
     summary = (tmp_path / "still_tank_spread.md").read_text().splitlines()[-1]
-    assert "2.8 % (1.0–6.0)" in summary and "3 of 6" in summary and "4 of 6" in summary
+    assert "2.8 % (1.0–6.0)" in summary and "| 3 of 6 |" in summary and "4 of 6" in summary
+    assert summary.endswith("| 3 of 6 |")  # both: the first three set-ups
     script.plot(df, tmp_path)
     assert (tmp_path / "still_tank_spread.png").stat().st_size > 10_000
 

@@ -87,12 +87,14 @@ def tabulate(out: Path) -> pd.DataFrame:
                      f"{100 * r.max_pressure_error:.1f} % | {100 * r.max_pressure_error_plain:.1f} % "
                      f"| {100 * r.speed_ratio:.2f} % |")
     lines += ["", "| model | median pressure error (range) | set-ups within 3 % | median speed "
-              "ratio (range) | set-ups under 2 % |", "|---|---|---|---|---|"]
+              "ratio (range) | set-ups under 2 % | set-ups meeting both |",
+              "|---|---|---|---|---|---|"]
     for model, g in df.groupby("model"):
         e, s = 100 * g.max_pressure_error, 100 * g.speed_ratio
         lines.append(f"| {model} | {e.median():.1f} % ({e.min():.1f}–{e.max():.1f}) | "
                      f"{int(g.pressure_ok.sum())} of {len(g)} | {s.median():.2f} % "
-                     f"({s.min():.2f}–{s.max():.2f}) | {int(g.speed_ok.sum())} of {len(g)} |")
+                     f"({s.min():.2f}–{s.max():.2f}) | {int(g.speed_ok.sum())} of {len(g)} | "
+                     f"{int((g.pressure_ok & g.speed_ok).sum())} of {len(g)} |")
     (out / "still_tank_spread.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return df
