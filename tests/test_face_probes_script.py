@@ -1,19 +1,12 @@
 """validation/face_probes.py: the second panel it adds to a study scene."""
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 
 from sphflume.scene import load_scene, write_scene
 from sphflume.scene.breakwater import composite_breakwater
 
-SCRIPT = Path(__file__).resolve().parents[1] / "validation" / "face_probes.py"
 
-
-def test_the_1dx_panel_is_the_wall_panel_moved_1dx_into_the_fluid(tmp_path):
-    spec = importlib.util.spec_from_file_location("face_probes", SCRIPT)
-    script = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(script)
+def test_the_1dx_panel_is_the_wall_panel_moved_1dx_into_the_fluid(validation_script, tmp_path):
+    script = validation_script("face_probes")
     dx = 0.025
     path = tmp_path / "scene.yaml"
     write_scene(composite_breakwater(d=0.326, H=0.12, T=1.3, dx=dx, end_time=1.0, warn=False),

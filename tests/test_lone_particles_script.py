@@ -1,23 +1,15 @@
 """validation/lone_particles.py's event table, on a synthetic step record."""
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pandas as pd
 import pytest
 
-SCRIPT = Path(__file__).resolve().parents[1] / "validation" / "lone_particles.py"
+
+@pytest.fixture(scope="module")
+def script(validation_script):
+    return validation_script("lone_particles")
 
 
-def load_script():
-    spec = importlib.util.spec_from_file_location("lone_particles", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_an_event_of_either_probe_reading_is_listed_with_its_peak_and_impulse(tmp_path):
-    script = load_script()
+def test_an_event_of_either_probe_reading_is_listed_with_its_peak_and_impulse(script, tmp_path):
     t = np.arange(0.0, 1.0, 1e-3)
     face = np.full(t.size, 50.0)
     one_dx = face.copy()

@@ -1,8 +1,6 @@
 """validation/standing_wave.py: its scene and its tables on a synthetic standing wave whose wall
 force is known and on synthetic still-water probes."""
-import importlib.util
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,15 +9,10 @@ import xarray as xr
 from sphflume.scene import load_scene
 from sphflume.waves.dispersion import wavenumber
 
-SCRIPT = Path(__file__).resolve().parents[1] / "validation" / "standing_wave.py"
-
 
 @pytest.fixture(scope="module")
-def script():
-    spec = importlib.util.spec_from_file_location("standing_wave", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+def script(validation_script):
+    return validation_script("standing_wave")
 
 
 def test_the_scene_has_both_panels_on_the_end_wall(script, tmp_path):

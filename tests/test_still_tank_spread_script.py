@@ -1,22 +1,15 @@
 """validation/still_tank_spread.py's table, on synthetic run records."""
-import importlib.util
 import json
-from pathlib import Path
 
 import pytest
 
-SCRIPT = Path(__file__).resolve().parents[1] / "validation" / "still_tank_spread.py"
+
+@pytest.fixture(scope="module")
+def script(validation_script):
+    return validation_script("still_tank_spread")
 
 
-def load_script():
-    spec = importlib.util.spec_from_file_location("still_tank_spread", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_the_medians_and_the_counts_within_the_targets(tmp_path):
-    script = load_script()
+def test_the_medians_and_the_counts_within_the_targets(script, tmp_path):
     errors = (0.010, 0.020, 0.025, 0.031, 0.040, 0.060)   # median 0.028, 3 within 3 %
     speeds = (0.010, 0.012, 0.019, 0.021, 0.030, 0.005)   # ratios; 4 under 2 %
     for k, ((width, run_time), e, s) in enumerate(zip(script.SETUPS, errors, speeds)):
@@ -34,6 +27,6 @@ def test_the_medians_and_the_counts_within_the_targets(tmp_path):
     assert (tmp_path / "still_tank_spread.png").stat().st_size > 10_000
 
 
-def test_no_runs_names_the_folder(tmp_path):
+def test_no_runs_names_the_folder(script, tmp_path):
     with pytest.raises(SystemExit, match="no runs under"):
-        load_script().tabulate(tmp_path)
+        script.tabulate(tmp_path)
