@@ -63,8 +63,9 @@ def face_on_lattice_offset(x_face: float, dx: float) -> float:
 
     Off the cell boundaries the column nearest the face is pushed out to the clearance (dx/2,
     ``scene.lattice``), closer than dx to its neighbour: at dx = 0.02 m the caisson face
-    (x = 4.363 m) is 0.15 dx off, and that denser column reads the still-water wall force
-    +3.5 % over 0.3-2 s against -0.03 % on the lattice (docs/scene.md, ``lattice_origin``).
+    (x = 4.363 m) is 0.15 dx off, and the still-water wall force read +3.5 % of hydrostatic
+    over 0.3-2 s against +0.06 % with the face and the paddle on cell boundaries (docs/scene.md,
+    ``lattice_origin``).
     """
     offset = x_face - dx * round(x_face / dx)
     return round(offset, 12) + 0.0
