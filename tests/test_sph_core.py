@@ -194,14 +194,6 @@ def assert_hydrostatic_at_rest(metrics, solver, mass0):
     assert np.array_equal(np.sort(solver.mass), mass0)
 
 
-def settled_tank_metrics(**params):
-    """The still tank (1.0 x 0.4 m, dx = 0.02 m) settled and run with ``params`` (SolverParams
-    fields), then measured over 0.5 s more: (solver, the sorted masses at the start, metrics)."""
-    solver, mass0 = tanks.settled_still_tank(width=1.0, depth=0.4, dx=0.02, **params)
-    metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
-    return solver, mass0, metrics
-
-
 def test_still_tank_pressure_is_hydrostatic_with_the_renormalised_diffusion():
     # the density diffusion less the linear part of rho_b - rho_a (Antuono et al. 2010), so
     # that it leaves the surface's non-hydrostatic density alone. Measured: 2.7 % (plain
@@ -209,7 +201,7 @@ def test_still_tank_pressure_is_hydrostatic_with_the_renormalised_diffusion():
     # Not asserted here: the speed target of test_still_tank_is_at_rest, which this form
     # misses (largest speed 0.040 m/s, 2.0 % of sqrt(g h), against 0.016 with the default:
     # it leaves long density waves undamped; one reason it is not the default, docs/scene.md)
-    solver, mass0, metrics = settled_tank_metrics(density_diffusion_form="renormalized")
+    solver, mass0, metrics = tanks.settled_still_tank_metrics(density_diffusion_form="renormalized")
     print(f"still tank, renormalised diffusion: max relative pressure error "
           f"{metrics.max_pressure_error:.4f} (plain {metrics.max_pressure_error_plain:.4f}), "
           f"max speed {metrics.max_speed:.4f} m/s")
@@ -226,7 +218,7 @@ def test_still_tank_pressure_is_hydrostatic_with_a_shorter_barrier():
     # 0.4 dx 4.4 / 5.5 %, 0.044 m/s; 0.3 dx 2.7 / 3.6 %, 0.037 m/s (target 0.040). This set-up
     # only: over six (validation/still_tank_spread.py) 0.3 dx reads 1.5-6.2 % (median 2.6 %),
     # within 3 % in four, both targets in three
-    solver, mass0, metrics = settled_tank_metrics(barrier_range_dx=0.3)
+    solver, mass0, metrics = tanks.settled_still_tank_metrics(barrier_range_dx=0.3)
     print(f"still tank, barrier 0.3 dx: max relative pressure error "
           f"{metrics.max_pressure_error:.4f} (plain {metrics.max_pressure_error_plain:.4f}), "
           f"max speed {metrics.max_speed:.4f} m/s")
@@ -255,7 +247,7 @@ def test_particle_shifting_keeps_the_still_tank_from_compacting():
     # (max pressure error with plain Shepard probes / largest speed at 2.5 s): D = 0.05:
     # 3.1 % / 0.010 m/s, D = 0.1: 2.7 % / 0.054, D = 0.2: 2.7 % / 0.021 (the speed is one
     # particle's, noisy); with the carried probe D = 0.2 gives 0.8 %
-    solver, mass0, metrics = settled_tank_metrics(particle_shifting=0.2)
+    solver, mass0, metrics = tanks.settled_still_tank_metrics(particle_shifting=0.2)
     print(f"still tank, shifting 0.2: max relative pressure error "
           f"{metrics.max_pressure_error:.3f}, zero-pressure level "
           f"{metrics.zero_pressure_level:.4f} m, max speed {metrics.max_speed:.4f} m/s")

@@ -66,9 +66,7 @@ def test_verlet_still_tank_stays_at_rest():
     # largest error of a few rows moves that much with the step sequence; predictor-corrector
     # 5.3 %: the xfail in test_sph_core), in 15,430 steps as the predictor-corrector's
     # 15,430, at half the rates
-    solver, mass0 = tanks.settled_still_tank(width=1.0, depth=0.4, dx=0.02,
-                                             integrator="verlet")
-    metrics = tanks.still_tank_metrics(solver, 1.0, 0.4, average_time=0.5, samples=25)
+    solver, mass0, metrics = tanks.settled_still_tank_metrics(integrator="verlet")
     print(f"still tank, Verlet: max speed {metrics.max_speed:.4f} m/s, pressure error "
           f"{metrics.max_pressure_error:.3f}, zero-pressure level "
           f"{metrics.zero_pressure_level:.4f} m")

@@ -44,9 +44,7 @@ SPEED_TARGET = 0.02      # issue #3: max speed under 2 % of sqrt(g h)
 def run_one(model: str, width: float, run_time: float, path: Path) -> None:
     """One still tank; its metrics as JSON at ``path``."""
     from sphflume.validation import tanks
-    solver, _ = tanks.settled_still_tank(width=width, depth=0.4, dx=0.02, run_time=run_time,
-                                         **MODELS[model])
-    m = tanks.still_tank_metrics(solver, width, 0.4, average_time=0.5, samples=25)
+    _, _, m = tanks.settled_still_tank_metrics(width=width, run_time=run_time, **MODELS[model])
     path.write_text(json.dumps({
         "model": model, "width_m": width, "run_time_s": run_time,
         "max_pressure_error": m.max_pressure_error,

@@ -57,6 +57,15 @@ def settled_still_tank(width=1.0, depth=0.4, dx=0.02, run_time=2.0, **params):
     return solver, mass0
 
 
+def settled_still_tank_metrics(width=1.0, depth=0.4, dx=0.02, run_time=2.0, **params):
+    """Issue #3's still-tank check: :func:`settled_still_tank`, then :func:`still_tank_metrics`
+    averaged over 0.5 s more (25 samples): (solver, the sorted masses at the start, metrics)."""
+    solver, mass0 = settled_still_tank(width=width, depth=depth, dx=dx, run_time=run_time,
+                                       **params)
+    metrics = still_tank_metrics(solver, width, depth, average_time=0.5, samples=25)
+    return solver, mass0, metrics
+
+
 @dataclass
 class StillTankMetrics:
     max_speed: float                 # m/s
