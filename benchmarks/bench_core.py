@@ -3,7 +3,9 @@
 Prints particles, neighbours per particle, steps, wall seconds, particle-steps per second,
 ns per particle-step, core-ns per neighbour interaction (ordered fluid pairs within 2h, in each
 rate evaluation: two per step with the predictor-corrector, one with Verlet), threads, compile
-time (first call, separately) and peak memory (RSS).
+time (first call, separately), and memory: the resident memory of the interpreter, libraries and
+compiled kernels after the first call, and per size the peak resident memory of building and
+stepping the tank above it, per particle (``rss.py``; issue #3's target: under 1 KB).
 Usage: python benchmarks/bench_core.py [--sizes 10000 40000 160000] [--steps 200] [--threads N]
        [--integrator predictor_corrector|verlet] [--pair-precision float64|float32]
 """
@@ -11,10 +13,10 @@ from __future__ import annotations
 
 import argparse
 import math
-import resource
 import time
 
 import numba
+from rss import PeakAbove, current_bytes
 
 from sphflume.sph.solver import INTEGRATORS, PAIR_PRECISIONS
 from sphflume.validation.tanks import still_tank
@@ -44,26 +46,29 @@ def main(argv=None):
     small, _ = tank_for(500, **params)
     small.run(small.time + 10 * small.dt)
     compile_s = time.perf_counter() - t0
+    del small
     print(f"integrator {args.integrator}, pairs in {args.pair_precision}; threads {threads}; "
-          f"first call (compile or cache load) {compile_s:.1f} s")
+          f"first call (compile or cache load) {compile_s:.1f} s; resident memory after it "
+          f"{current_bytes() / 1e6:.0f} MB")
     print(f"{'particles':>10} {'dx_mm':>6} {'neigh':>6} {'steps':>6} {'wall_s':>7} "
-          f"{'Mps/s':>7} {'ns/ps':>7} {'core-ns/int':>11} {'peakMB':>7}")
+          f"{'Mps/s':>7} {'ns/ps':>7} {'core-ns/int':>11} {'B/part':>7}")
     for n in args.sizes:
-        solver, dx = tank_for(n, **params)
-        solver.run(solver.time + 5 * solver.dt)  # warm
-        pairs = solver.neighbour_pairs()
-        steps0 = solver.stats.steps
-        t0 = time.perf_counter()
-        for _ in range(args.steps):
-            solver.step()
-        wall = time.perf_counter() - t0
+        with PeakAbove() as memory:
+            solver, dx = tank_for(n, **params)
+            solver.run(solver.time + 5 * solver.dt)  # warm
+            pairs = solver.neighbour_pairs()
+            steps0 = solver.stats.steps
+            t0 = time.perf_counter()
+            for _ in range(args.steps):
+                solver.step()
+            wall = time.perf_counter() - t0
         steps = solver.stats.steps - steps0
         ps = solver.n * steps
         inter = solver.stages_per_step * pairs * steps
-        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
         print(f"{solver.n:10d} {dx * 1e3:6.2f} {pairs / solver.n:6.1f} {steps:6d} {wall:7.2f} "
               f"{ps / wall / 1e6:7.2f} {1e9 * wall / ps:7.1f} {1e9 * wall * threads / inter:11.1f} "
-              f"{peak:7.0f}")
+              f"{memory.per(solver.n):7.0f}")
+        del solver
 
 
 if __name__ == "__main__":

@@ -6,8 +6,10 @@ script measures the breakwater itself at that resolution: the scene of a workflo
 with absorption, gauges, wall probes and force panel at 1 kHz, output file), built and run with
 ``FlumeRun`` from t = 0 for --time simulated seconds, first once to compile (or load the cache),
 then --repeats times. It prints the set-up (scene, particles, solver construction), the steps,
-their mean time step, the cost (wall s, ns per particle-step, core-ns per interaction), the peak
-memory, and the projection to --end-time with the mean time step of the run times --dt-ratio
+their mean time step, the cost (wall s, ns per particle-step, core-ns per interaction), the
+memory (the resident memory after the compile run, and the peak of the measured runs above it
+per fluid particle: ``rss.py``), and the projection to --end-time with the mean time step of
+the run times --dt-ratio
 (the mean time step of a whole run over that of its first --time seconds: the time step shrinks
 once the waves reach the wall; ``sphflume`` run summaries give both).
 
@@ -21,13 +23,13 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import resource
 import statistics
 import tempfile
 import time
 from pathlib import Path
 
 import numba
+from rss import PeakAbove
 
 from sphflume.flume.run import FlumeRun
 from sphflume.scene import write_scene
@@ -36,11 +38,6 @@ from sphflume.scene.model import OpenBox
 
 #: config/fast.yaml's numerics
 FAST = {"integrator": "verlet", "cfl": 0.3, "verlet_euler_every": 10, "pair_precision": "float32"}
-
-
-def peak_rss_mb() -> float:
-    """Peak resident memory of this process so far, MB (Linux reports KiB)."""
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
 def one_run(path: Path, out: Path, threads: int) -> dict:
@@ -55,6 +52,24 @@ def one_run(path: Path, out: Path, threads: int) -> dict:
     steps = s.stats.steps
     return {"setup": setup, "wall": wall, "solver": s.stats.compute_seconds, "steps": steps,
             "n": s.n, "pairs": pairs, "mean_dt": s.time / steps, "stages": s.stages_per_step}
+
+
+#: particle spacing of the compile run (m)
+COMPILE_DX = 0.03
+
+
+def bench_scene(args, dx: float):
+    """The benchmarked breakwater at particle spacing ``dx``: no settling, --time long, with
+    the chosen numerics and SPS region."""
+    scene = composite_breakwater(d=args.d, H=args.H, T=1.3, dx=dx, end_time=args.time,
+                                 warn=False)
+    physics = {"settle_time": 0.0}
+    if args.sps_x_min is not None:
+        physics["sps_region"] = OpenBox(x_min=args.sps_x_min)
+    scene = dataclasses.replace(scene, physics=dataclasses.replace(scene.physics, **physics))
+    if args.numerics == "fast":
+        scene = dataclasses.replace(scene, numerics=dataclasses.replace(scene.numerics, **FAST))
+    return scene
 
 
 def main(argv=None):
@@ -73,23 +88,20 @@ def main(argv=None):
                     help="SPS only at x >= this, m (physics.sps_region; default: everywhere)")
     args = ap.parse_args(argv)
     numba.set_num_threads(args.threads)
-    rss_before = peak_rss_mb()
     t0 = time.perf_counter()
-    scene = composite_breakwater(d=args.d, H=args.H, T=1.3, dx=args.dx, end_time=args.time,
-                                 warn=False)
-    physics = {"settle_time": 0.0}
-    if args.sps_x_min is not None:
-        physics["sps_region"] = OpenBox(x_min=args.sps_x_min)
-    scene = dataclasses.replace(scene, physics=dataclasses.replace(scene.physics, **physics))
-    if args.numerics == "fast":
-        scene = dataclasses.replace(scene, numerics=dataclasses.replace(scene.numerics, **FAST))
+    scene = bench_scene(args, args.dx)
     scene_s = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as tmp:
-        path = write_scene(scene, Path(tmp) / "scene.yaml")
+        # compile or load the cache on a coarse copy of the scene (the same kernels and types):
+        # a full-size first run would leave its freed arrays in the heap, under the baseline
+        path = write_scene(bench_scene(args, COMPILE_DX), Path(tmp) / "coarse.yaml")
         t0 = time.perf_counter()
-        one_run(path, Path(tmp) / "warm.nc", args.threads)  # compile or load the cache
+        one_run(path, Path(tmp) / "warm.nc", args.threads)
         first_wall = time.perf_counter() - t0
-        runs = [one_run(path, Path(tmp) / f"r{k}.nc", args.threads) for k in range(args.repeats)]
+        path = write_scene(scene, Path(tmp) / "scene.yaml")
+        with PeakAbove() as memory:
+            runs = [one_run(path, Path(tmp) / f"r{k}.nc", args.threads)
+                    for k in range(args.repeats)]
     n, steps = runs[0]["n"], runs[0]["steps"]
     pairs = runs[0]["pairs"]
     wall = statistics.median(r["wall"] for r in runs)
@@ -101,22 +113,20 @@ def main(argv=None):
     core_ns = 1e9 * solver * args.threads / (runs[0]["stages"] * pairs * steps)
     steps_total = args.end_time / (mean_dt * args.dt_ratio)
     hours = steps_total * n * ns_ps * 1e-9 / 3600.0
-    rss = peak_rss_mb()
-    per_particle = (rss - rss_before) * 1024 * 1024 / n
     print(f"breakwater d = {args.d:g} m, H = {args.H:g} m, dx = {args.dx:g} m, numerics "
           f"{args.numerics} ({scene.numerics.integrator}, CFL {scene.numerics.cfl:g}, "
           f"{scene.numerics.pair_precision}), threads {args.threads}"
           + ("" if args.sps_x_min is None else f", SPS only at x >= {args.sps_x_min:g} m"))
     print(f"  scene built in {scene_s:.1f} s; {n} fluid particles, {pairs / n:.1f} neighbours "
-          f"each; first run (compile or cache load included) {first_wall:.1f} s, set-up of a "
+          f"each; first run (compile or cache load, at dx = {COMPILE_DX:g} m) {first_wall:.1f} s, set-up of a "
           f"run {setup:.1f} s")
     print(f"  {steps} steps to {args.time:g} s (mean dt {mean_dt:.3e} s); medians of "
           f"{args.repeats}: whole run {wall:.2f} s, its loop {loop:.2f} s, the solver in it "
           f"{solver:.2f} s")
     print(f"  {ns_ps:.0f} ns per particle-step (the loop: solver, paddle, probes, output), "
-          f"{core_ns:.1f} core-ns per interaction (solver); peak memory {rss:.0f} MB, "
-          f"{per_particle:.0f} B per fluid particle above the {rss_before:.0f} MB of the "
-          f"interpreter and libraries (the compile run included)")
+          f"{core_ns:.1f} core-ns per interaction (solver); memory: {memory.base / 1e6:.0f} MB "
+          f"resident after the compile run (interpreter, libraries, kernels), the measured "
+          f"runs' peak {memory.per(n):.0f} B per fluid particle above it")
     print(f"  projected to {args.end_time:g} s at dt x {args.dt_ratio:g}: {steps_total:.3g} "
           f"steps, {steps_total * n:.3g} particle-steps, {hours:.1f} h on {args.threads} "
           f"thread(s)")

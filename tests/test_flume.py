@@ -190,3 +190,22 @@ def test_sigkill_mid_run_then_resume_gives_the_same_force_series(tmp_path):
 def test_run_rejects_bad_arguments(tmp_path, capsys):
     assert main(["run", str(tmp_path / "missing.yaml"), "-o", str(tmp_path / "x.nc")]) == 2
     assert "not found" in capsys.readouterr().err
+
+
+def test_a_finished_run_is_freed_without_the_garbage_collector(tmp_path):
+    # the solver holds the paddle's motion: a bound method of the run there made a reference
+    # cycle, so a loop of runs (a script, a benchmark) held every run's arrays until the
+    # collector ran (three paper-size runs in a row peaked at 1.6 kB per particle, one 0.4)
+    import gc
+    import weakref
+    path = _scene(tmp_path, "freed", end_time=0.005, settle_time=0.0)
+    job = FlumeRun(path, tmp_path / "forces.nc", progress=False)
+    job.run()
+    assert job.solver.motions  # the paddle drives its wall group
+    refs = weakref.ref(job), weakref.ref(job.solver)
+    gc.disable()
+    try:
+        del job
+        assert refs[0]() is None and refs[1]() is None
+    finally:
+        gc.enable()

@@ -112,3 +112,15 @@ def test_the_options_reach_the_solver_and_bad_combinations_name_the_fields():
     data["physics"].update(wall_model="monaghan_kos", concave_corner_terms=False)
     with pytest.raises(SceneError, match="physics.ghost_row_sum: true has no ghost terms"):
         scene_from_dict(data, warn=False)
+
+
+def test_wall_tables_are_built_once_and_handed_out_as_copies():
+    # every Solver asks for them (0.07 s and about 45 MB of temporaries each to build)
+    from sphflume.sph.kernel import wall_end_integral_table
+    for build, args in ((wall_line_integral_table, (1.3,)), (wall_end_integral_table, (1.3,))):
+        first = build(*args)
+        first[...] = -1.0  # a caller's copy: writing to it changes no later table
+        second = build(*args)
+        assert second is not first and np.all(second != -1.0)
+        build.cache_clear()
+        assert np.array_equal(build(*args), second)  # the same numbers built afresh

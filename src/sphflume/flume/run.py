@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import sys
 import time as _time
+import weakref
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -144,7 +145,7 @@ class FlumeRun:
         self.progress = Progress(run.end_time) if progress else None
         self.log = log
         if self.paddle is not None:
-            self.solver.set_motion(PADDLE_GROUP, self._paddle_motion)
+            self.solver.set_motion(PADDLE_GROUP, self._motions()[PADDLE_GROUP])
 
     def _vtk_dir(self):
         return self.output.with_name(self.output.stem + "_vtk")
@@ -165,6 +166,19 @@ class FlumeRun:
         return names
 
     # ------------------------------------------------------------------ paddle
+    def _motions(self) -> dict:
+        """The solver's wall motions: the paddle's, through a weak reference to this run. A
+        bound method would make a cycle (run -> solver -> motion -> run) that only the garbage
+        collector frees, so a loop of runs held several runs' arrays at once (three
+        84,667-particle runs in a row peaked at 1.6 kB per particle, one at 0.4 kB)."""
+        if self.paddle is None:
+            return {}
+        method = weakref.WeakMethod(self._paddle_motion)
+
+        def paddle_motion(t):
+            return method()(t)
+        return {PADDLE_GROUP: paddle_motion}
+
     def _paddle_motion(self, t):
         p = self.paddle
         return p.displacement_at(t), 0.0, p.velocity(t, self.eta_paddle), 0.0
@@ -371,7 +385,7 @@ class FlumeRun:
         if self.paddle is not None:  # the absorption gauge, before and after, at the same x
             x_gauge = self._paddle_gauge_x()
             before = float(self.probes.gauge_elevation(old, x=[x_gauge])[0])
-        motions = {PADDLE_GROUP: self._paddle_motion} if self.paddle is not None else {}
+        motions = self._motions()
         disp = self.paddle.displacement if self.paddle is not None else 0.0
         fine, info = split_solver(self.scene, old, motions, paddle_displacement=disp)
         k = self._k
@@ -421,7 +435,7 @@ class FlumeRun:
         # escaped particles may sit outside the box; the state is overwritten right after
         fluid["x"] = np.clip(arrays["solver.x"], box.x_min, box.x_max)
         fluid["z"] = np.clip(arrays["solver.z"], box.z_min, box.z_max)
-        motions = {PADDLE_GROUP: self._paddle_motion} if self.paddle is not None else {}
+        motions = self._motions()
         coarse = self.solver
         fine = fine_solver(self.scene, coarse.params, fluid, motions, coarse.threads,
                            coarse.time)

@@ -12,6 +12,7 @@ which does not vanish at r -> 0 (no pairing instability from a flat kernel top).
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -21,6 +22,20 @@ from numba import njit
 SUPPORT = 2.0
 #: SPHysics 2D / the paper: h = 0.92 * sqrt(2) * dx
 DEFAULT_H_FACTOR = 0.92 * math.sqrt(2.0)
+
+
+def _memoised_copies(table_builder):
+    """Memoise a table builder whose arguments are plain numbers, and hand out copies (the
+    solver may keep and pass them on as its own): each table takes about 0.07 s and 45 MB of
+    temporaries to build, and every Solver (each test tank, each split) needs the same ones."""
+    cached = functools.lru_cache(maxsize=16)(table_builder)
+
+    @functools.wraps(table_builder)
+    def copy_of_table(*args, **kwargs):
+        return cached(*args, **kwargs).copy()
+
+    copy_of_table.cache_clear = cached.cache_clear
+    return copy_of_table
 
 
 def smoothing_length(dx: float, h_factor: float = DEFAULT_H_FACTOR) -> float:
@@ -79,6 +94,7 @@ def kernel_share_within(distance: float, h: float, n: int = 64) -> float:
     return 1.0 - tail if distance >= 0 else tail
 
 
+@_memoised_copies
 def wall_line_integral_table(h_over_dx: float | None = None, n: int = 401,
                              row_sum: bool = False) -> np.ndarray:
     """Table of lambda(t) = h Lambda(t h), t = psi/h in [0, 2], for the ghost wall terms.
@@ -145,6 +161,7 @@ def wall_line_integral(psi, h, table):
 END_TABLE_XI_POINTS = 201
 
 
+@_memoised_copies
 def wall_end_integral_table(h_over_dx: float, n: int = 801) -> np.ndarray:
     """Table f[i, k] = h F(t_i h, s_k h) of the ghost term of a wall segment that ends (at a
     convex corner V), for the corner-aware ghost terms; t = psi/h in [-2, 2] (n points, the
