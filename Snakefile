@@ -2,7 +2,8 @@
 # The default target (rule all) lives here, in the top-level file, on purpose: a Snakefile that
 # only includes another would lose it.
 #
-#   scene (per case) -> simulate (per case) -> analyse (per case) -> tables, figure_* -> all
+#   scene (per case) -> simulate (per case) -> analyse (per case) -> tables, figure_*, cost -> all
+#   cost_timing (short runs at the paper's dx) -> cost
 #
 # `snakemake --report results/report.html` collects the tables and figures with their captions.
 from snakemake.utils import min_version
@@ -23,6 +24,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyse.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/convergence.smk"
+include: "workflow/rules/cost.smk"
 
 
 rule all:
@@ -31,3 +33,4 @@ rule all:
         "results/study/cases.csv",
         TABLE_FILES,
         FIGURE_FILES,
+        COST_FILES,

@@ -44,6 +44,15 @@ snapshots:               # particle snapshots for Figs 6-9, 15-17 (instants of t
                          # the last whole wave of the analysis window, whose maxima the figures show)
   interval: 0.02         # s between snapshots
 
+cost:                    # the cost projection (part of `all`): each case's run projected to the
+                         # paper's resolution; the cost per particle-step timed here (~1 min)
+  dx: 0.00397            # m, projected to (the paper's)
+  end_time: 40.0         # s, projected to (the paper's)
+  case: {d: 0.326, H: 0.12}   # timed at dx, timing_time s per thread count
+  timing_time: 0.01
+  threads: [1, 2]        # timed; the largest is the job's threads (it runs alone on 2 cores)
+  cores: [16, 32]        # cluster nodes projected to (a range: not measured)
+
 resources:
   threads: 1             # per simulation: two cases run side by side on 2 cores
   mem_mb: 2000

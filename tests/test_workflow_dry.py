@@ -52,8 +52,9 @@ def test_dry_run_lists_expected_jobs(root, workdir):
         assert counts[rule] == 2, counts
         assert {c for r, c in jobs if r == rule} == {"d0.326_H0.12", "d0.206_H0.12"}
     assert counts["tables"] == 1 and counts["all"] == 1 and counts["case_table"] == 1
+    assert counts["cost_timing"] == 1 and counts["cost"] == 1
     assert sum(v for k, v in counts.items() if k.startswith("figure_")) == N_FIGURES
-    assert len(jobs) == 2 * 3 + 1 + 1 + 1 + N_FIGURES
+    assert len(jobs) == 2 * 3 + 1 + 1 + 1 + N_FIGURES + 2
 
 
 def test_changing_one_case_reruns_only_that_case_and_aggregates(root, workdir):
@@ -61,7 +62,8 @@ def test_changing_one_case_reruns_only_that_case_and_aggregates(root, workdir):
     summary = _snakemake(root, wd, "--summary", "--configfile", str(config))
     outputs = [line.split("\t")[0] for line in summary.splitlines()
                if line.startswith("results/")]
-    assert len(outputs) == 2 * 6 + 2 * N_TABLES + 2 * N_FIGURES + 1
+    # + the cost projection: timing JSON, table (CSV, Markdown), figure (PNG, PDF)
+    assert len(outputs) == 2 * 6 + 2 * N_TABLES + 2 * N_FIGURES + 1 + 5
     for rel in outputs:
         path = wd / rel
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -84,6 +86,8 @@ def test_changing_one_case_reruns_only_that_case_and_aggregates(root, workdir):
                         ("analyse", "d0.206_H0.12")}
     rules = {r for r, _ in jobs}
     assert {"tables", "all", "case_table"} <= rules
+    # the projection redone from the new summary, the machine's timing (no case in it) not
+    assert "cost" in rules and "cost_timing" not in rules
     # figures that show the changed case rerun; the others (e.g. the d = 0.326 m snapshots,
     # the figures of the height series) do not
     assert "figure_fig02" in rules and "figure_fig04" in rules

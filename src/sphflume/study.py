@@ -136,6 +136,16 @@ def _cross_checks(config: dict, errors: list[str]) -> None:
                           f"{high:g} m; at or below the mound height the wall toe is dry)")
     _resolve_cases(config, errors)
     errors.extend(_physics_errors(config["physics"]))
+    cost = config["cost"]
+    if 1 not in cost["threads"]:
+        errors.append(f"cost.threads: {short_repr(cost['threads'])} has no 1 (allowed: a list "
+                      "of thread counts with 1 among them: the projection starts from the "
+                      "one-thread cost)")
+    low_d = geometry["mound_height"]
+    if not low_d < cost["case"]["d"] < high:
+        errors.append(f"cost.case.d: {cost['case']['d']:g} m is outside the breakwater's range "
+                      f"(allowed: geometry.mound_height = {low_d:g} < d < geometry.wall_crest "
+                      f"= {high:g} m)")
     conv = config["convergence"]
     if conv["cases"] and not errors:
         known = {case.id for case in cases_from_config(config)}

@@ -126,6 +126,25 @@ properties:
         maxItems: 2
         description: "statistics window [start, end] of these runs, s (default: analysis.window)"
       directory: {type: string, minLength: 1, default: results/convergence, description: "where the runs, the table and the figure go (a second study beside the first)"}
+  cost:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "the cost projection (results/tables/table_cost.*, results/figures/cost_projection.*): each case's run projected to dx and end_time, the cost per particle-step timed on this machine"
+    properties:
+      dx: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.00397, description: "particle spacing projected to, m (the paper's 3.97 mm)"}
+      end_time: {type: number, exclusiveMinimum: 0, default: 40.0, description: "simulated time projected to, s (the paper's 40 s)"}
+      case:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: the breakwater case timed at dx (any d, H of the breakwater; need not be a study case)
+        properties:
+          d: {type: number, exclusiveMinimum: 0, default: 0.326, description: "still-water depth, m"}
+          H: {type: number, exclusiveMinimum: 0, default: 0.12, description: "wave height, m"}
+      timing_time: {type: number, exclusiveMinimum: 0, maximum: 1.0, default: 0.01, description: "simulated time of each timing run at dx, s (about 280 steps at 3.97 mm)"}
+      threads: {type: array, items: {type: integer, minimum: 1}, minItems: 1, default: [1, 2], description: "thread counts timed (1 must be one; the largest is the timing job's threads)"}
+      cores: {type: array, items: {type: integer, minimum: 2}, default: [16, 32], description: "cores per cluster node projected to (not measured)"}
   resources:
     type: object
     additionalProperties: false

@@ -1,0 +1,61 @@
+"""Measured cost of a scene on this machine: a short run as a workflow case runs it.
+
+Used by the workflow's cost projection (``sphflume.analysis.cost``; rule ``cost_timing``):
+the scene is run for its (short) end time from t = 0 with each thread count in turn, after a
+run of a coarse copy that compiles the kernels or loads them from the cache, so that neither
+the compile nor a first run's page faults are in the figures.
+"""
+from __future__ import annotations
+
+import tempfile
+import time
+from pathlib import Path
+
+from sphflume.flume.run import FlumeRun
+from sphflume.scene.loader import write_scene
+from sphflume.scene.model import Scene
+
+#: particle spacing of the compile run (m): the same kernels and types at a few hundred
+#: particles
+COMPILE_DX = 0.03
+
+
+def _one_run(path: Path, output: Path, threads: int) -> dict:
+    start = time.perf_counter()
+    job = FlumeRun(path, output, threads=threads, progress=False)
+    setup = time.perf_counter() - start
+    job.run()
+    loop = time.perf_counter() - start - setup
+    s = job.solver
+    steps = s.stats.steps
+    return {"threads": threads, "n_fluid": int(s.n), "steps": int(steps),
+            "simulated_s": float(s.time), "setup_seconds": setup, "loop_seconds": loop,
+            "solver_seconds": float(s.stats.compute_seconds),
+            "ns_per_particle_step": 1e9 * loop / (s.n * steps)}
+
+
+def measure(scene: Scene, coarse: Scene, threads: list[int], log=print) -> dict:
+    """Run ``scene`` once per entry of ``threads`` (after one run of ``coarse``, the same scene
+    generated at COMPILE_DX) and return {"runs": [per run: threads, n_fluid, steps, simulated_s,
+    setup_seconds, loop_seconds, solver_seconds, ns_per_particle_step],
+    "ns_per_particle_step": {threads: the loop's wall ns per particle-step}}; the loop is the
+    whole run after set-up (solver, paddle, probes, output)."""
+    if not threads or min(threads) < 1:
+        raise ValueError(f"threads must be a non-empty list of counts >= 1, got {threads!r}")
+    runs = []
+    with tempfile.TemporaryDirectory(prefix="sphflume-timing-") as tmp:
+        tmp = Path(tmp)
+        start = time.perf_counter()
+        _one_run(write_scene(coarse, tmp / "coarse.yaml"), tmp / "coarse.nc", max(threads))
+        log(f"compile or cache-load run (dx = {coarse.numerics.dx:g} m): "
+            f"{time.perf_counter() - start:.1f} s")
+        path = write_scene(scene, tmp / "scene.yaml")
+        for k in threads:
+            run = _one_run(path, tmp / f"run{k}.nc", k)
+            log(f"{k} thread(s): {run['n_fluid']} fluid particles, {run['steps']} steps to "
+                f"{run['simulated_s']:g} s, loop {run['loop_seconds']:.1f} s, "
+                f"{run['ns_per_particle_step']:.0f} ns per particle-step")
+            runs.append(run)
+    return {"runs": runs,
+            "ns_per_particle_step": {str(r["threads"]): r["ns_per_particle_step"] for r in runs}}
+

@@ -1,0 +1,81 @@
+"""Cost model (sphflume.analysis.cost): the projection's arithmetic, the particle counts at the
+paper's spacing against the paper's, and the config's cost block."""
+import pytest
+
+from sphflume.analysis.cost import (PAPER_PARTICLE_RANGE, amdahl_speedup, cost_markdown,
+                                    matrix_totals, projected_steps, projection_table,
+                                    serial_fraction, speedup_range, study_runs)
+from sphflume.study import ConfigError, load_config, validate_config
+
+
+def test_steps_scale_with_the_spacing_and_the_time():
+    # dt ~ dx: half the spacing, twice the steps; twice the time, twice the steps
+    base = projected_steps(10.0, 2e-4, 0.02, 0.02)
+    assert base == pytest.approx(5e4)
+    assert projected_steps(10.0, 2e-4, 0.02, 0.01) == pytest.approx(2 * base)
+    assert projected_steps(20.0, 2e-4, 0.02, 0.02) == pytest.approx(2 * base)
+    with pytest.raises(ValueError, match="> 0"):
+        projected_steps(10.0, 0.0, 0.02, 0.01)
+
+
+def test_amdahl_reproduces_the_measured_speedup_and_bounds_more_cores():
+    s = serial_fraction(1.76, 2)
+    assert amdahl_speedup(2, s) == pytest.approx(1.76)
+    low, high = speedup_range(2, 1.76, 2)
+    assert low == pytest.approx(1.76) and high == pytest.approx(1.76)
+    low, high = speedup_range(16, 1.76, 2)
+    assert 1.76 < low < high == pytest.approx(16 * 0.88)
+    assert serial_fraction(2.0, 2) == 0.0  # perfect scaling: no serial part
+
+
+def _runs():
+    return [{"case": "a", "d_m": 0.3, "H_m": 0.1, "dx_m": 0.02, "n_fluid": 3000, "steps": 50000,
+             "end_time_s": 10.0, "wall_seconds": 150.0, "n_fluid_target": 75000},
+            {"case": "b", "d_m": 0.2, "H_m": 0.1, "dx_m": 0.02, "n_fluid": 2000, "steps": 40000,
+             "end_time_s": 10.0, "wall_seconds": 80.0, "n_fluid_target": 50000}]
+
+
+def test_projection_hours_are_particle_steps_times_the_measured_cost():
+    timing = {"ns_per_particle_step": {"1": 800.0, "2": 500.0}}
+    table = projection_table(_runs(), timing, 0.004, 40.0, [16])
+    a = table.iloc[0]
+    steps = 40.0 / (10.0 / 50000 * 0.004 / 0.02)  # 1e6
+    assert a.steps == pytest.approx(steps)
+    assert a.particle_steps == pytest.approx(steps * 75000)
+    assert a.hours_1_threads == pytest.approx(steps * 75000 * 800e-9 / 3600)
+    assert a.hours_2_threads == pytest.approx(a.hours_1_threads * 500 / 800)
+    assert a.hours_16_cores_efficiency_held < a.hours_16_cores_amdahl < a.hours_2_threads
+    totals = matrix_totals(table, [16])
+    assert totals["sequential_hours_1_threads"] == pytest.approx(table.hours_1_threads.sum())
+    assert totals["cluster_16_cores_per_case_hours_max"] == pytest.approx(
+        table.hours_16_cores_amdahl.max())
+    text = cost_markdown(table, totals, timing, [16])
+    assert "| a | 0.3 | 0.1 | 75,000 |" in text and "serial fraction" in text
+    with pytest.raises(ValueError, match="one-thread"):
+        projection_table(_runs(), {"ns_per_particle_step": {"2": 500.0}}, 0.004, 40.0, [16])
+
+
+def test_particle_counts_at_the_papers_spacing_match_the_papers_range(root):
+    # the study's geometry at dx = 3.97 mm: the paper's matrix had 47,692 (d = 0.186 m) to
+    # 91,742 (d = 0.346 m) particles; ours count fluid particles only
+    config = load_config(root / "config" / "config.yaml")
+    summaries = [{"case": {"id": f"d{d}", "d_m": d, "H_m": 0.12},
+                  "run": {"dx_m": 0.025, "n_fluid": 1, "steps": 1, "wall_seconds": 1.0}}
+                 for d in (0.186, 0.346)]
+    low, high = (r["n_fluid_target"] for r in study_runs(summaries, config, 0.00397))
+    assert low == pytest.approx(PAPER_PARTICLE_RANGE[0], rel=0.05)
+    assert high == pytest.approx(PAPER_PARTICLE_RANGE[1], rel=0.05)
+    with pytest.raises(ValueError, match="lacks steps"):
+        study_runs([{"case": {"id": "x", "d_m": 0.3, "H_m": 0.1},
+                     "run": {"dx_m": 0.02, "n_fluid": 1, "wall_seconds": 1.0}}], config, 0.004)
+
+
+def test_config_cost_block_is_checked(root):
+    config = load_config(root / "config" / "config.yaml")
+    config["cost"]["threads"] = [2, 4]
+    with pytest.raises(ConfigError, match=r"cost\.threads"):
+        validate_config(config)
+    config = load_config(root / "config" / "config.yaml")
+    config["cost"]["case"]["d"] = 0.1  # below the mound: a dry toe
+    with pytest.raises(ConfigError, match=r"cost\.case\.d"):
+        validate_config(config)
