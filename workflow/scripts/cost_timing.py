@@ -21,7 +21,7 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake object)
                                       name=f"timing_d{d:g}_H{H:g}", warn=False)
 
     timing = measure(scene_at(cost["dx"]), scene_at(COMPILE_DX), list(cost["threads"]),
-                     log=print)
+                     repeats=cost["repeats"], log=print)
     model = ""
     try:
         with open("/proc/cpuinfo") as f:

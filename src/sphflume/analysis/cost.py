@@ -160,11 +160,17 @@ def cost_markdown(table: pd.DataFrame, totals: dict, timing: dict, cores: list[i
                          f"{_hours(totals[f'cluster_{c}_cores_per_case_hours_min'])}–"
                          f"{_hours(totals[key])} h (the longest case).")
     lines.append("")
-    runs = {r["threads"]: r for r in timing.get("runs", [])}
+    runs, count = {}, {}
+    for r in timing.get("runs", []):  # the fastest run of each thread count
+        k = r["threads"]
+        count[k] = count.get(k, 0) + 1
+        if k not in runs or r["ns_per_particle_step"] < runs[k]["ns_per_particle_step"]:
+            runs[k] = r
     measured = "; ".join(
         f"{k} thread{'s' if k > 1 else ''}: {ns[k]:.0f} ns per particle-step"
         + (f" ({runs[k]['n_fluid']:,} fluid particles, {runs[k]['steps']} steps to "
-           f"{runs[k]['simulated_s']:g} s)" if k in runs else "") for k in threads)
+           f"{runs[k]['simulated_s']:g} s, the fastest of {count[k]} run"
+           f"{'s' if count[k] > 1 else ''})" if k in runs else "") for k in threads)
     lines += [
         "How: particles counted from each case's scene at this dx; steps from the case's own "
         "run at the study's dx (its mean time step scaled by the dx ratio, "

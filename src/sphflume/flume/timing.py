@@ -3,7 +3,9 @@
 Used by the workflow's cost projection (``sphflume.analysis.cost``; rule ``cost_timing``):
 the scene is run for its (short) end time from t = 0 with each thread count in turn, after a
 run of a coarse copy that compiles the kernels or loads them from the cache, so that neither
-the compile nor a first run's page faults are in the figures.
+the compile nor a first run's page faults are in the figures. With repeats the thread counts
+alternate (1, 2, 1, 2, ...) and each keeps its fastest run: on a shared machine noise only
+adds time, so the minimum is the machine's figure.
 """
 from __future__ import annotations
 
@@ -34,14 +36,18 @@ def _one_run(path: Path, output: Path, threads: int) -> dict:
             "ns_per_particle_step": 1e9 * loop / (s.n * steps)}
 
 
-def measure(scene: Scene, coarse: Scene, threads: list[int], log=print) -> dict:
-    """Run ``scene`` once per entry of ``threads`` (after one run of ``coarse``, the same scene
-    generated at COMPILE_DX) and return {"runs": [per run: threads, n_fluid, steps, simulated_s,
-    setup_seconds, loop_seconds, solver_seconds, ns_per_particle_step],
-    "ns_per_particle_step": {threads: the loop's wall ns per particle-step}}; the loop is the
-    whole run after set-up (solver, paddle, probes, output)."""
+def measure(scene: Scene, coarse: Scene, threads: list[int], repeats: int = 1,
+            log=print) -> dict:
+    """Run ``scene`` ``repeats`` times per entry of ``threads``, the counts alternating (after
+    one run of ``coarse``, the same scene generated at COMPILE_DX), and return {"runs": [per
+    run: threads, n_fluid, steps, simulated_s, setup_seconds, loop_seconds, solver_seconds,
+    ns_per_particle_step], "ns_per_particle_step": {threads: the fastest run's loop wall ns
+    per particle-step}}; the loop is the whole run after set-up (solver, paddle, probes,
+    output)."""
     if not threads or min(threads) < 1:
         raise ValueError(f"threads must be a non-empty list of counts >= 1, got {threads!r}")
+    if repeats < 1:
+        raise ValueError(f"repeats must be >= 1, got {repeats!r}")
     runs = []
     with tempfile.TemporaryDirectory(prefix="sphflume-timing-") as tmp:
         tmp = Path(tmp)
@@ -50,12 +56,15 @@ def measure(scene: Scene, coarse: Scene, threads: list[int], log=print) -> dict:
         log(f"compile or cache-load run (dx = {coarse.numerics.dx:g} m): "
             f"{time.perf_counter() - start:.1f} s")
         path = write_scene(scene, tmp / "scene.yaml")
-        for k in threads:
+        for k in [k for _ in range(repeats) for k in threads]:
             run = _one_run(path, tmp / f"run{k}.nc", k)
             log(f"{k} thread(s): {run['n_fluid']} fluid particles, {run['steps']} steps to "
                 f"{run['simulated_s']:g} s, loop {run['loop_seconds']:.1f} s, "
                 f"{run['ns_per_particle_step']:.0f} ns per particle-step")
             runs.append(run)
-    return {"runs": runs,
-            "ns_per_particle_step": {str(r["threads"]): r["ns_per_particle_step"] for r in runs}}
+    fastest = {}
+    for r in runs:
+        key = str(r["threads"])
+        fastest[key] = min(fastest.get(key, r["ns_per_particle_step"]), r["ns_per_particle_step"])
+    return {"runs": runs, "ns_per_particle_step": fastest}
 
