@@ -290,3 +290,15 @@ def test_cli_scene_check_and_config_errors(tmp_path, root):
     assert out.stderr.strip() == (f"sphflume scene breakwater: {config}: analysis.window: "
                                   f"[8.0, 20.0] ends after resolution.end_time = 5 s (allowed: "
                                   f"end <= 5; the run has no data after it)")
+
+
+def test_a_shared_multi_thread_run_is_warned_about():
+    # numba's OpenMP threads spin while they wait: two 2-thread runs on 2 cores were > 20x
+    # slower than one alone; one thread per run, or a machine to itself, is not warned about
+    from sphflume.commands.run import runnable_besides_this, sharing_warning
+    message = sharing_warning(threads=2, cpus=2, others=2)
+    assert message and "--threads 1" in message and "2 other task(s)" in message
+    assert sharing_warning(threads=1, cpus=2, others=3) is None
+    assert sharing_warning(threads=2, cpus=2, others=0) is None
+    assert sharing_warning(threads=2, cpus=4, others=2) is None
+    assert runnable_besides_this(samples=1) >= 0

@@ -1,7 +1,9 @@
 """`sphflume run SCENE.yaml -o OUT.nc`: run one scene (see sphflume.flume.run)."""
 from __future__ import annotations
 
+import os
 import sys
+import time
 from pathlib import Path
 
 
@@ -14,6 +16,36 @@ def register(sub) -> None:
                    help="continue from the newest valid checkpoint next to the output")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=run)
+
+
+def runnable_besides_this(samples: int = 3, interval: float = 0.05) -> int:
+    """Tasks (processes or threads) running or waiting for a CPU now, other than this process:
+    the fourth field of /proc/loadavg, which counts this one too, less one; the least of a few
+    samples (a passing command is not a load). 0 where /proc is not there."""
+    counts = []
+    for k in range(samples):
+        try:
+            with open("/proc/loadavg") as f:
+                counts.append(int(f.read().split()[3].split("/")[0]) - 1)
+        except (OSError, IndexError, ValueError):
+            return 0
+        if k + 1 < samples:
+            time.sleep(interval)
+    return max(0, min(counts))
+
+
+def sharing_warning(threads: int, cpus: int, others: int) -> str | None:
+    """The warning for a run of ``threads`` threads on ``cpus`` CPUs that ``others`` busy tasks
+    share, or None. Numba's OpenMP threads spin while they wait for each other, so a multi-
+    thread run that does not get all its CPUs slows down far more than its share: two runs of
+    2 threads each on 2 cores did not finish in 6 min where one alone took 18.3 s and two of
+    1 thread each 22-23 s (README "One scene by hand")."""
+    if threads <= 1 or others <= 0 or threads + others <= cpus:
+        return None
+    return (f"{others} other task(s) are using the CPUs ({cpus} here) and this run asks for "
+            f"{threads} threads: OpenMP threads that wait spin, so a shared multi-thread run "
+            f"can be many times slower; give each run --threads so that together they fit the "
+            f"CPUs (e.g. --threads {max(1, cpus - others)})")
 
 
 def run(args) -> int:
@@ -46,6 +78,12 @@ def run(args) -> int:
 
     def log(msg):
         print(f"sphflume run: {msg}", file=sys.stderr, flush=True)
+
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    threads = args.threads if args.threads is not None else numba.config.NUMBA_NUM_THREADS
+    warning = sharing_warning(threads, cpus or 1, runnable_besides_this())
+    if warning:
+        log(f"warning: {warning}")
 
     try:
         result = run_scene(args.scene, args.output, threads=args.threads, resume=args.resume,
