@@ -16,3 +16,8 @@ analysis:
                          # gauge, stop 8, did not fit)
 resources:
   threads: 1
+cost:                    # the projection, cheap: from the runs' 0.04 m to 0.02 m, timed there
+  dx: 0.02
+  end_time: 10.0
+  timing_time: 0.01
+  repeats: 1

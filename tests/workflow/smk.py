@@ -94,6 +94,9 @@ def expected_final_outputs(config: dict) -> list[str]:
     files += [f"results/cases/{c}/{name}" for c in case_ids for name in CASE_OUTPUTS]
     files += [f"results/tables/{stem}.{ext}" for stem in TABLES for ext in ("csv", "md")]
     files += [f"results/figures/{spec.id}.{ext}" for spec in FIGURES for ext in ("png", "pdf")]
+    files += ["results/cost/timing.json", "results/tables/table_cost.csv",
+              "results/tables/table_cost.md", "results/figures/cost_projection.png",
+              "results/figures/cost_projection.pdf"]
     return files
 
 

@@ -51,6 +51,7 @@ def test_first_run_executes_every_job(smoke):
         assert {c for r, c in ran if r == rule} == case_ids, (rule, ran)
         assert counts[rule] == len(case_ids)
     assert counts["case_table"] == counts["tables"] == counts["all"] == 1
+    assert counts["cost_timing"] == counts["cost"] == 1
     assert {r for r in counts if r.startswith("figure_")} == smk.figure_rules()
     assert "steps (100%) done" in smoke["first"].output
 
@@ -116,6 +117,28 @@ def test_case_summaries_match_the_config(smoke):
             assert (per_wave["F_max"].abs() < 1e-6).all()
 
 
+def test_cost_projection_counts_the_finer_lattice_and_times_it(smoke):
+    # each case projected from its run at 0.04 m to the config's 0.02 m: the particles counted
+    # at 0.02 m are about 4x the run's (N ~ dx^-2, the generator's own lattice), the steps 2x
+    # (dt ~ dx), and the hours follow from the timing the workflow measured at 0.02 m
+    wd = smoke["workdir"]
+    config = smk.load_config(smoke["config"])
+    table = pd.read_csv(wd / "results/tables/table_cost.csv")
+    timing = json.loads((wd / "results/cost/timing.json").read_text())
+    assert sorted(table["case"]) == sorted(c["id"] for c in config["cases"])
+    ratio = table["n_fluid"] / table["run_n_fluid"]
+    assert ((ratio > 3.4) & (ratio < 4.6)).all(), ratio.tolist()
+    steps = table["steps"] / (table["run_steps"] * config["cost"]["end_time"]
+                              / config["resolution"]["end_time"])
+    assert steps.to_numpy() == pytest.approx(2.0)
+    ns = timing["ns_per_particle_step"]
+    assert set(ns) == {"1", "2"} and all(v > 0 for v in ns.values())
+    hours = table["particle_steps"] * ns["1"] * 1e-9 / 3600
+    assert table["hours_1_threads"].to_numpy() == pytest.approx(hours.to_numpy())
+    assert timing["runs"][0]["n_fluid"] > 0 and timing["dx_m"] == config["cost"]["dx"]
+    assert "the paper's matrix" in (wd / "results/tables/table_cost.md").read_text()
+
+
 def test_forces_nc_has_units_and_long_names(smoke):
     wd = smoke["workdir"]
     config = smk.load_config(smoke["config"])
@@ -158,7 +181,7 @@ def test_changing_one_case_reruns_only_that_case_and_aggregates(smoke):
     config_path.write_text(yaml.safe_dump(data, sort_keys=False))
 
     expected_per_case = {(rule, CHANGED_CASE) for rule in ("scene", "simulate", "analyse")}
-    expected_rules = ({"scene", "simulate", "analyse", "case_table", "tables", "all"}
+    expected_rules = ({"scene", "simulate", "analyse", "case_table", "tables", "all", "cost"}
                       | smk.figures_showing(data, CHANGED_CASE))
     planned = smk.jobs(_run(smoke, "-n").output)
     assert {(r, c) for r, c in planned if c is not None} == expected_per_case
