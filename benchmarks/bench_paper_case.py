@@ -31,31 +31,13 @@ from pathlib import Path
 import numba
 from rss import PeakAbove
 
-from sphflume.flume.run import FlumeRun
+from sphflume.flume.timing import COMPILE_DX, time_run
 from sphflume.scene import write_scene
 from sphflume.scene.breakwater import composite_breakwater
 from sphflume.scene.model import OpenBox
 
 #: config/fast.yaml's numerics
 FAST = {"integrator": "verlet", "cfl": 0.3, "verlet_euler_every": 10, "pair_precision": "float32"}
-
-
-def one_run(path: Path, out: Path, threads: int) -> dict:
-    t0 = time.perf_counter()
-    job = FlumeRun(path, out, threads=threads, progress=False)
-    setup = time.perf_counter() - t0
-    job.run()
-    wall = time.perf_counter() - t0
-    s = job.solver
-    pairs = float(sum(job.pair_samples) / len(job.pair_samples)) if job.pair_samples \
-        else float(s.neighbour_pairs())
-    steps = s.stats.steps
-    return {"setup": setup, "wall": wall, "solver": s.stats.compute_seconds, "steps": steps,
-            "n": s.n, "pairs": pairs, "mean_dt": s.time / steps, "stages": s.stages_per_step}
-
-
-#: particle spacing of the compile run (m)
-COMPILE_DX = 0.03
 
 
 def bench_scene(args, dx: float):
@@ -96,19 +78,19 @@ def main(argv=None):
         # a full-size first run would leave its freed arrays in the heap, under the baseline
         path = write_scene(bench_scene(args, COMPILE_DX), Path(tmp) / "coarse.yaml")
         t0 = time.perf_counter()
-        one_run(path, Path(tmp) / "warm.nc", args.threads)
+        time_run(path, Path(tmp) / "warm.nc", args.threads)
         first_wall = time.perf_counter() - t0
         path = write_scene(scene, Path(tmp) / "scene.yaml")
         with PeakAbove() as memory:
-            runs = [one_run(path, Path(tmp) / f"r{k}.nc", args.threads)
+            runs = [time_run(path, Path(tmp) / f"r{k}.nc", args.threads)
                     for k in range(args.repeats)]
-    n, steps = runs[0]["n"], runs[0]["steps"]
+    n, steps = runs[0]["n_fluid"], runs[0]["steps"]
     pairs = runs[0]["pairs"]
-    wall = statistics.median(r["wall"] for r in runs)
-    solver = statistics.median(r["solver"] for r in runs)
-    setup = statistics.median(r["setup"] for r in runs)
-    mean_dt = runs[0]["mean_dt"]
-    loop = wall - setup
+    loop = statistics.median(r["loop_seconds"] for r in runs)
+    solver = statistics.median(r["solver_seconds"] for r in runs)
+    setup = statistics.median(r["setup_seconds"] for r in runs)
+    wall = loop + setup
+    mean_dt = runs[0]["simulated_s"] / steps
     ns_ps = 1e9 * loop / (n * steps)
     core_ns = 1e9 * solver * args.threads / (runs[0]["stages"] * pairs * steps)
     steps_total = args.end_time / (mean_dt * args.dt_ratio)

@@ -79,3 +79,27 @@ def test_config_cost_block_is_checked(root):
     config["cost"]["case"]["d"] = 0.1  # below the mound: a dry toe
     with pytest.raises(ConfigError, match=r"cost\.case\.d"):
         validate_config(config)
+
+
+def test_timing_keeps_the_fastest_of_alternating_runs():
+    import dataclasses
+
+    from sphflume.flume.timing import measure
+    from sphflume.scene.breakwater import composite_breakwater
+
+    def scene(dx):
+        s = composite_breakwater(d=0.326, H=0.12, T=1.3, dx=dx, end_time=0.004, warn=False)
+        return dataclasses.replace(s, physics=dataclasses.replace(s.physics, settle_time=0.0))
+
+    lines = []
+    timing = measure(scene(0.04), scene(0.05), [1, 2], repeats=2, log=lines.append)
+    runs = timing["runs"]
+    assert [r["threads"] for r in runs] == [1, 2, 1, 2]  # alternating
+    for k in (1, 2):
+        mine = [r["ns_per_particle_step"] for r in runs if r["threads"] == k]
+        assert timing["ns_per_particle_step"][str(k)] == min(mine)
+    assert all(r["steps"] > 0 and r["simulated_s"] == pytest.approx(0.004) for r in runs)
+    assert len({r["n_fluid"] for r in runs}) == 1 and runs[0]["pairs"] > runs[0]["n_fluid"]
+    assert lines[0].startswith("compile or cache-load run")
+    with pytest.raises(ValueError, match="repeats"):
+        measure(scene(0.04), scene(0.05), [1], repeats=0)

@@ -22,7 +22,12 @@ from sphflume.scene.model import Scene
 COMPILE_DX = 0.03
 
 
-def _one_run(path: Path, output: Path, threads: int) -> dict:
+def time_run(path: Path, output: Path, threads: int) -> dict:
+    """Build and run the scene at ``path`` once (``FlumeRun``, output to ``output``) and return
+    threads, n_fluid, steps, simulated_s, setup_seconds, loop_seconds (the run after set-up:
+    solver, paddle, probes, output), solver_seconds, ns_per_particle_step (the loop's),
+    pairs (mean ordered fluid pairs within 2h over the run's samples) and stages (rate
+    evaluations per step)."""
     start = time.perf_counter()
     job = FlumeRun(path, output, threads=threads, progress=False)
     setup = time.perf_counter() - start
@@ -30,10 +35,13 @@ def _one_run(path: Path, output: Path, threads: int) -> dict:
     loop = time.perf_counter() - start - setup
     s = job.solver
     steps = s.stats.steps
+    pairs = (float(sum(job.pair_samples) / len(job.pair_samples)) if job.pair_samples
+             else float(s.neighbour_pairs()))
     return {"threads": threads, "n_fluid": int(s.n), "steps": int(steps),
             "simulated_s": float(s.time), "setup_seconds": setup, "loop_seconds": loop,
             "solver_seconds": float(s.stats.compute_seconds),
-            "ns_per_particle_step": 1e9 * loop / (s.n * steps)}
+            "ns_per_particle_step": 1e9 * loop / (s.n * steps), "pairs": pairs,
+            "stages": int(s.stages_per_step)}
 
 
 def measure(scene: Scene, coarse: Scene, threads: list[int], repeats: int = 1,
@@ -52,12 +60,12 @@ def measure(scene: Scene, coarse: Scene, threads: list[int], repeats: int = 1,
     with tempfile.TemporaryDirectory(prefix="sphflume-timing-") as tmp:
         tmp = Path(tmp)
         start = time.perf_counter()
-        _one_run(write_scene(coarse, tmp / "coarse.yaml"), tmp / "coarse.nc", max(threads))
+        time_run(write_scene(coarse, tmp / "coarse.yaml"), tmp / "coarse.nc", max(threads))
         log(f"compile or cache-load run (dx = {coarse.numerics.dx:g} m): "
             f"{time.perf_counter() - start:.1f} s")
         path = write_scene(scene, tmp / "scene.yaml")
         for k in [k for _ in range(repeats) for k in threads]:
-            run = _one_run(path, tmp / f"run{k}.nc", k)
+            run = time_run(path, tmp / f"run{k}.nc", k)
             log(f"{k} thread(s): {run['n_fluid']} fluid particles, {run['steps']} steps to "
                 f"{run['simulated_s']:g} s, loop {run['loop_seconds']:.1f} s, "
                 f"{run['ns_per_particle_step']:.0f} ns per particle-step")
