@@ -45,12 +45,12 @@ snapshots:               # particle snapshots for Figs 6-9, 15-17 (instants of t
   interval: 0.02         # s between snapshots
 
 cost:                    # the cost projection (part of `all`): each case's run projected to the
-                         # paper's resolution; the cost per particle-step timed here (~2 min)
+                         # paper's resolution; the cost per particle-step timed here (~3 min)
   dx: 0.00397            # m, projected to (the paper's)
   end_time: 40.0         # s, projected to (the paper's)
-  case: {d: 0.326, H: 0.12}   # timed at dx, timing_time s per run
+  case: {d: 0.326, H: 0.12}   # timed at dx: runs to timing_time and to twice that
   timing_time: 0.005
-  repeats: 2             # runs per thread count, alternating; the fastest counts
+  repeats: 2             # passes, thread counts alternating; the smallest cost counts
   threads: [1, 2]        # timed; the largest is the job's threads (it runs alone on 2 cores)
   cores: [16, 32]        # cluster nodes projected to (a range: not measured)
 

@@ -81,24 +81,31 @@ def test_config_cost_block_is_checked(root):
         validate_config(config)
 
 
-def test_timing_keeps_the_fastest_of_alternating_runs():
+def test_timing_takes_the_difference_of_two_run_lengths_and_its_smallest():
     import dataclasses
 
     from sphflume.flume.timing import measure
     from sphflume.scene.breakwater import composite_breakwater
 
     def scene(dx):
-        s = composite_breakwater(d=0.326, H=0.12, T=1.3, dx=dx, end_time=0.004, warn=False)
+        s = composite_breakwater(d=0.326, H=0.12, T=1.3, dx=dx, end_time=0.01, warn=False)
         return dataclasses.replace(s, physics=dataclasses.replace(s.physics, settle_time=0.0))
 
     lines = []
     timing = measure(scene(0.04), scene(0.05), [1, 2], repeats=2, log=lines.append)
     runs = timing["runs"]
-    assert [r["threads"] for r in runs] == [1, 2, 1, 2]  # alternating
+    # per pass and thread count a run to T and one to 2T, the thread counts alternating
+    assert [(r["threads"], r["length"]) for r in runs] == [
+        (1, "T"), (1, "2T"), (2, "T"), (2, "2T")] * 2
+    assert all(r["simulated_s"] == pytest.approx(0.01 if r["length"] == "T" else 0.02)
+               for r in runs)
     for k in (1, 2):
-        mine = [r["ns_per_particle_step"] for r in runs if r["threads"] == k]
-        assert timing["ns_per_particle_step"][str(k)] == min(mine)
-    assert all(r["steps"] > 0 and r["simulated_s"] == pytest.approx(0.004) for r in runs)
+        mine = [m["ns_per_particle_step"] for m in timing["marginal"] if m["threads"] == k]
+        assert len(mine) == 2 and timing["ns_per_particle_step"][str(k)] == min(mine)
+    first = timing["marginal"][0]["ns_per_particle_step"]
+    short, long_ = runs[0], runs[1]
+    assert first == pytest.approx(1e9 * (long_["loop_seconds"] - short["loop_seconds"])
+                                  / (short["n_fluid"] * (long_["steps"] - short["steps"])))
     assert len({r["n_fluid"] for r in runs}) == 1 and runs[0]["pairs"] > runs[0]["n_fluid"]
     assert lines[0].startswith("compile or cache-load run")
     with pytest.raises(ValueError, match="repeats"):

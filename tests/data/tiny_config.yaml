@@ -19,5 +19,5 @@ resources:
 cost:                    # the projection, cheap: from the runs' 0.04 m to 0.02 m, timed there
   dx: 0.02
   end_time: 10.0
-  timing_time: 0.01
+  timing_time: 0.02
   repeats: 1

@@ -160,23 +160,27 @@ def cost_markdown(table: pd.DataFrame, totals: dict, timing: dict, cores: list[i
                          f"{_hours(totals[f'cluster_{c}_cores_per_case_hours_min'])}–"
                          f"{_hours(totals[key])} h (the longest case).")
     lines.append("")
-    runs, count = {}, {}
-    for r in timing.get("runs", []):  # the fastest run of each thread count
-        k = r["threads"]
-        count[k] = count.get(k, 0) + 1
-        if k not in runs or r["ns_per_particle_step"] < runs[k]["ns_per_particle_step"]:
-            runs[k] = r
-    measured = "; ".join(
-        f"{k} thread{'s' if k > 1 else ''}: {ns[k]:.0f} ns per particle-step"
-        + (f" ({runs[k]['n_fluid']:,} fluid particles, {runs[k]['steps']} steps to "
-           f"{runs[k]['simulated_s']:g} s, the fastest of {count[k]} run"
-           f"{'s' if count[k] > 1 else ''})" if k in runs else "") for k in threads)
+    count = {}
+    for m in timing.get("marginal", []):
+        count[m["threads"]] = count.get(m["threads"], 0) + 1
+    steps = {(r["threads"], r.get("length")): r for r in timing.get("runs", [])}
+
+    def detail(k):
+        short, long_ = steps.get((k, "T")), steps.get((k, "2T"))
+        if not (short and long_ and k in count):
+            return ""
+        return (f" ({short['n_fluid']:,} fluid particles; runs of {short['steps']} and "
+                f"{long_['steps']} steps, the difference; the smallest of {count[k]})")
+
+    measured = "; ".join(f"{k} thread{'s' if k > 1 else ''}: {ns[k]:.0f} ns per particle-step"
+                         + detail(k) for k in threads)
     lines += [
         "How: particles counted from each case's scene at this dx; steps from the case's own "
         "run at the study's dx (its mean time step scaled by the dx ratio, "
         f"dt ~ dx^{DT_DX_EXPONENT:g}); seconds per particle-step measured on this machine "
         f"by a short run of {timing.get('case', 'one case')} at this dx ({measured}; the "
-        "whole run loop: solver, paddle, probes, output).",
+        "whole run loop, solver, paddle, probes and output, of a run that is going: its start and "
+        "end, which a long run pays once, cancel in the difference).",
     ]
     if len(threads) > 1:
         most = max(threads)

@@ -1,14 +1,15 @@
 """Measured cost of a scene on this machine: a short run as a workflow case runs it.
 
 Used by the workflow's cost projection (``sphflume.analysis.cost``; rule ``cost_timing``):
-the scene is run for its (short) end time from t = 0 with each thread count in turn, after a
-run of a coarse copy that compiles the kernels or loads them from the cache, so that neither
-the compile nor a first run's page faults are in the figures. With repeats the thread counts
-alternate (1, 2, 1, 2, ...) and each keeps its fastest run: on a shared machine noise only
-adds time, so the minimum is the machine's figure.
+the scene is run from t = 0 to its (short) end time and to twice that with each thread
+count in turn, after a run of a coarse copy that compiles the kernels or loads them from the
+cache; the difference of the two runs is the cost of a step once a run is going (see
+:func:`measure`). With repeats the thread counts alternate (1, 2, 1, 2, ...) and each keeps
+its smallest cost: on a shared machine noise only adds time.
 """
 from __future__ import annotations
 
+import dataclasses
 import tempfile
 import time
 from pathlib import Path
@@ -46,33 +47,66 @@ def time_run(path: Path, output: Path, threads: int) -> dict:
 
 def measure(scene: Scene, coarse: Scene, threads: list[int], repeats: int = 1,
             log=print) -> dict:
-    """Run ``scene`` ``repeats`` times per entry of ``threads``, the counts alternating (after
-    one run of ``coarse``, the same scene generated at COMPILE_DX), and return {"runs": [per
-    run: threads, n_fluid, steps, simulated_s, setup_seconds, loop_seconds, solver_seconds,
-    ns_per_particle_step], "ns_per_particle_step": {threads: the fastest run's loop wall ns
-    per particle-step}}; the loop is the whole run after set-up (solver, paddle, probes,
-    output)."""
+    """The marginal cost of a step of ``scene`` on this machine, per thread count.
+
+    After one run of ``coarse`` (the same scene generated at COMPILE_DX: the compile or cache
+    load), ``scene`` is run to its end time T and to 2T, for each entry of ``threads`` in turn,
+    ``repeats`` times. The cost per particle-step is the difference of the two runs' loop
+    times over the difference of their particle-steps: what a step costs once the run is
+    going, without the start (the first steps' allocations and page faults, the first
+    records) and the end (the output file), which a 40 s run pays once. Measured on the
+    paper's case at 2 threads, fast numerics: 95 steps alone read 397-411 ns per
+    particle-step, 378 steps 323 ns, their difference 301 ns. Each thread count keeps its
+    smallest marginal cost (noise on a shared machine only adds time).
+
+    Returns {"runs": [per run: time_run's fields, "pass": repeat index, "length": "T" or
+    "2T"], "marginal": [per (repeat, thread count): threads, ns_per_particle_step],
+    "ns_per_particle_step": {threads (str): the smallest marginal cost}}.
+    """
     if not threads or min(threads) < 1:
         raise ValueError(f"threads must be a non-empty list of counts >= 1, got {threads!r}")
     if repeats < 1:
         raise ValueError(f"repeats must be >= 1, got {repeats!r}")
-    runs = []
+    end = scene.run.end_time
+    longer = dataclasses.replace(scene, run=dataclasses.replace(scene.run, end_time=2.0 * end))
+    runs, marginal = [], []
     with tempfile.TemporaryDirectory(prefix="sphflume-timing-") as tmp:
         tmp = Path(tmp)
         start = time.perf_counter()
         time_run(write_scene(coarse, tmp / "coarse.yaml"), tmp / "coarse.nc", max(threads))
         log(f"compile or cache-load run (dx = {coarse.numerics.dx:g} m): "
             f"{time.perf_counter() - start:.1f} s")
-        path = write_scene(scene, tmp / "scene.yaml")
-        for k in [k for _ in range(repeats) for k in threads]:
-            run = time_run(path, tmp / f"run{k}.nc", k)
-            log(f"{k} thread(s): {run['n_fluid']} fluid particles, {run['steps']} steps to "
-                f"{run['simulated_s']:g} s, loop {run['loop_seconds']:.1f} s, "
-                f"{run['ns_per_particle_step']:.0f} ns per particle-step")
-            runs.append(run)
+        paths = {"T": write_scene(scene, tmp / "short.yaml"),
+                 "2T": write_scene(longer, tmp / "long.yaml")}
+        for rep in range(repeats):
+            for k in threads:
+                pair = {}
+                for length, path in paths.items():
+                    run = time_run(path, tmp / f"run{k}_{length}.nc", k)
+                    run.update({"pass": rep, "length": length})
+                    runs.append(run)
+                    pair[length] = run
+                short, long_ = pair["T"], pair["2T"]
+                extra_steps = long_["steps"] - short["steps"]
+                if extra_steps <= 0:
+                    raise ValueError(f"the run to {2 * end:g} s took no more steps than the "
+                                     f"run to {end:g} s: timing_time too short")
+                ns = (1e9 * (long_["loop_seconds"] - short["loop_seconds"])
+                      / (short["n_fluid"] * extra_steps))
+                log(f"{k} thread(s): {short['n_fluid']} fluid particles; {short['steps']} "
+                    f"steps to {short['simulated_s']:g} s in {short['loop_seconds']:.2f} s, "
+                    f"{long_['steps']} to {long_['simulated_s']:g} s in "
+                    f"{long_['loop_seconds']:.2f} s: {ns:.0f} ns per particle-step"
+                    + ("" if ns > 0 else " (not > 0: the machine's noise, dropped)"))
+                if ns > 0:
+                    marginal.append({"threads": k, "ns_per_particle_step": ns})
+    missing = sorted(set(threads) - {m["threads"] for m in marginal})
+    if missing:
+        raise ValueError(f"no positive cost per particle-step for {missing} thread(s): the "
+                         f"runs to {end:g} and {2 * end:g} s are too short for this machine's "
+                         "noise (a longer timing_time)")
     fastest = {}
-    for r in runs:
-        key = str(r["threads"])
-        fastest[key] = min(fastest.get(key, r["ns_per_particle_step"]), r["ns_per_particle_step"])
-    return {"runs": runs, "ns_per_particle_step": fastest}
-
+    for m in marginal:
+        key = str(m["threads"])
+        fastest[key] = min(fastest.get(key, m["ns_per_particle_step"]), m["ns_per_particle_step"])
+    return {"runs": runs, "marginal": marginal, "ns_per_particle_step": fastest}
