@@ -49,8 +49,8 @@ cost:                    # the cost projection (part of `all`): each case's run 
   dx: 0.00397            # m, projected to (the paper's)
   end_time: 40.0         # s, projected to (the paper's)
   case: {d: 0.326, H: 0.12}   # timed at dx: runs to timing_time and to twice that
-  timing_time: 0.005
-  repeats: 2             # passes, thread counts alternating; the smallest cost counts
+  timing_time: 0.004
+  repeats: 3             # passes, thread counts alternating; the median cost counts
   threads: [1, 2]        # timed; the largest is the job's threads (it runs alone on 2 cores)
   cores: [16, 32]        # cluster nodes projected to (a range: not measured)
 

@@ -81,7 +81,7 @@ def test_config_cost_block_is_checked(root):
         validate_config(config)
 
 
-def test_timing_takes_the_difference_of_two_run_lengths_and_its_smallest():
+def test_timing_takes_the_difference_of_two_run_lengths_and_the_median_of_passes():
     import dataclasses
 
     from sphflume.flume.timing import measure
@@ -101,7 +101,9 @@ def test_timing_takes_the_difference_of_two_run_lengths_and_its_smallest():
                for r in runs)
     for k in (1, 2):
         mine = [m["ns_per_particle_step"] for m in timing["marginal"] if m["threads"] == k]
-        assert len(mine) == 2 and timing["ns_per_particle_step"][str(k)] == min(mine)
+        assert len(mine) == 2
+        assert timing["ns_per_particle_step"][str(k)] == pytest.approx(sum(mine) / 2)
+        assert timing["ns_per_particle_step_range"][str(k)] == [min(mine), max(mine)]
     first = timing["marginal"][0]["ns_per_particle_step"]
     short, long_ = runs[0], runs[1]
     assert first == pytest.approx(1e9 * (long_["loop_seconds"] - short["loop_seconds"])

@@ -142,8 +142,8 @@ properties:
         properties:
           d: {type: number, exclusiveMinimum: 0, default: 0.326, description: "still-water depth, m"}
           H: {type: number, exclusiveMinimum: 0, default: 0.12, description: "wave height, m"}
-      timing_time: {type: number, exclusiveMinimum: 0, maximum: 1.0, default: 0.005, description: "simulated time of the shorter timing run at dx, s; the longer runs twice as long, and their difference is the cost (about 140 and 280 steps at 3.97 mm)"}
-      repeats: {type: integer, minimum: 1, default: 2, description: "timing passes (a run to timing_time and one to twice that per thread count, the counts alternating); the smallest cost counts"}
+      timing_time: {type: number, exclusiveMinimum: 0, maximum: 1.0, default: 0.004, description: "simulated time of the shorter timing run at dx, s; the longer runs twice as long, and their difference is the cost (about 110 and 230 steps at 3.97 mm)"}
+      repeats: {type: integer, minimum: 1, default: 3, description: "timing passes (a run to timing_time and one to twice that per thread count, the counts alternating); the median cost counts"}
       threads: {type: array, items: {type: integer, minimum: 1}, minItems: 1, default: [1, 2], description: "thread counts timed (1 must be one; the largest is the timing job's threads)"}
       cores: {type: array, items: {type: integer, minimum: 2}, default: [16, 32], description: "cores per cluster node projected to (not measured)"}
   resources:

@@ -169,8 +169,11 @@ def cost_markdown(table: pd.DataFrame, totals: dict, timing: dict, cores: list[i
         short, long_ = steps.get((k, "T")), steps.get((k, "2T"))
         if not (short and long_ and k in count):
             return ""
+        spread = timing.get("ns_per_particle_step_range", {}).get(str(k))
+        passes = (f"the median of {count[k]} passes, {spread[0]:.0f}–{spread[1]:.0f}"
+                  if spread and count[k] > 1 else "one pass")
         return (f" ({short['n_fluid']:,} fluid particles; runs of {short['steps']} and "
-                f"{long_['steps']} steps, the difference; the smallest of {count[k]})")
+                f"{long_['steps']} steps, the difference; {passes})")
 
     measured = "; ".join(f"{k} thread{'s' if k > 1 else ''}: {ns[k]:.0f} ns per particle-step"
                          + detail(k) for k in threads)
@@ -187,7 +190,10 @@ def cost_markdown(table: pd.DataFrame, totals: dict, timing: dict, cores: list[i
         speedup = ns[1] / ns[most]
         lines.append(
             f"Measured speed-up on {most} threads {speedup:.2f} (parallel efficiency "
-            f"{100 * speedup / most:.0f} %). More cores are not measured here: their range "
+            f"{100 * speedup / most:.0f} %"
+            + ("; above 100 %: the timing's noise, the solver does not scale better than "
+               "linearly" if speedup > most else "")
+            + "). More cores are not measured here: their range "
             "runs from the measured efficiency held (first figure) to Amdahl's law with the "
             f"serial fraction {serial_fraction(speedup, most):.3f} that the measurement "
             "implies (second).")

@@ -5,11 +5,12 @@ the scene is run from t = 0 to its (short) end time and to twice that with each 
 count in turn, after a run of a coarse copy that compiles the kernels or loads them from the
 cache; the difference of the two runs is the cost of a step once a run is going (see
 :func:`measure`). With repeats the thread counts alternate (1, 2, 1, 2, ...) and each keeps
-its smallest cost: on a shared machine noise only adds time.
+the median of its passes.
 """
 from __future__ import annotations
 
 import dataclasses
+import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -56,12 +57,14 @@ def measure(scene: Scene, coarse: Scene, threads: list[int], repeats: int = 1,
     going, without the start (the first steps' allocations and page faults, the first
     records) and the end (the output file), which a 40 s run pays once. Measured on the
     paper's case at 2 threads, fast numerics: 95 steps alone read 397-411 ns per
-    particle-step, 378 steps 323 ns, their difference 301 ns. Each thread count keeps its
-    smallest marginal cost (noise on a shared machine only adds time).
+    particle-step, 378 steps 323 ns, their difference 301 ns. Each thread count keeps the
+    median of its passes: a difference of two noisy times is noisier than either (two passes
+    on this host gave 196 and 307 ns at 2 threads), so the smallest would be biased low.
 
     Returns {"runs": [per run: time_run's fields, "pass": repeat index, "length": "T" or
     "2T"], "marginal": [per (repeat, thread count): threads, ns_per_particle_step],
-    "ns_per_particle_step": {threads (str): the smallest marginal cost}}.
+    "ns_per_particle_step": {threads (str): the median marginal cost},
+    "ns_per_particle_step_range": {threads (str): [smallest, largest]}}.
     """
     if not threads or min(threads) < 1:
         raise ValueError(f"threads must be a non-empty list of counts >= 1, got {threads!r}")
@@ -105,8 +108,9 @@ def measure(scene: Scene, coarse: Scene, threads: list[int], repeats: int = 1,
         raise ValueError(f"no positive cost per particle-step for {missing} thread(s): the "
                          f"runs to {end:g} and {2 * end:g} s are too short for this machine's "
                          "noise (a longer timing_time)")
-    fastest = {}
+    by_threads = {}
     for m in marginal:
-        key = str(m["threads"])
-        fastest[key] = min(fastest.get(key, m["ns_per_particle_step"]), m["ns_per_particle_step"])
-    return {"runs": runs, "marginal": marginal, "ns_per_particle_step": fastest}
+        by_threads.setdefault(str(m["threads"]), []).append(m["ns_per_particle_step"])
+    return {"runs": runs, "marginal": marginal,
+            "ns_per_particle_step": {k: statistics.median(v) for k, v in by_threads.items()},
+            "ns_per_particle_step_range": {k: [min(v), max(v)] for k, v in by_threads.items()}}
