@@ -150,9 +150,19 @@ def cost_markdown(table: pd.DataFrame, totals: dict, timing: dict, cores: list[i
                   for c in cores if f"hours_{c}_cores_amdahl" in row]
         lines.append("| " + " | ".join(cells) + " |")
     lines.append("")
-    seq = ", ".join(f"{_hours(totals[f'sequential_hours_{k}_threads'])} h on {k} thread"
-                    f"{'s' if k > 1 else ''}" for k in threads)
-    lines.append(f"The whole matrix ({totals['cases']} cases), one case after the other: {seq}.")
+    spread = timing.get("ns_per_particle_step_range", {})
+
+    def sequential(k):
+        total = totals[f"sequential_hours_{k}_threads"]
+        text = f"{_hours(total)} h on {k} thread{'s' if k > 1 else ''}"
+        low, high = spread.get(str(k), (ns[k], ns[k]))
+        if high > low:  # the passes' range of the cost, carried over
+            text += f" ({_hours(total * low / ns[k])}–{_hours(total * high / ns[k])})"
+        return text
+
+    seq = ", ".join(sequential(k) for k in threads)
+    lines.append(f"The whole matrix ({totals['cases']} cases), one case after the other: {seq}"
+                 + (" (in brackets: the timing passes' range)" if spread else "") + ".")
     for c in cores:
         key = f"cluster_{c}_cores_per_case_hours_max"
         if key in totals:
