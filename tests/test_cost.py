@@ -81,34 +81,72 @@ def test_config_cost_block_is_checked(root):
         validate_config(config)
 
 
-def test_timing_takes_the_difference_of_two_run_lengths_and_the_median_of_passes():
+def test_timing_takes_the_difference_of_two_run_lengths_and_the_median_of_passes(monkeypatch):
+    # the arithmetic on a machine without noise: each run costs a fixed start-up plus a
+    # marginal cost per particle-step; the difference of the runs to T and 2T recovers it
+    import dataclasses
+    from pathlib import Path
+
+    from sphflume.flume import timing as timing_module
+    from sphflume.scene.breakwater import composite_breakwater
+
+    def scene(dx, end):
+        s = composite_breakwater(d=0.326, H=0.12, T=1.3, dx=dx, end_time=end, warn=False)
+        return dataclasses.replace(s, physics=dataclasses.replace(s.physics, settle_time=0.0))
+
+    marginal = {1: [800e-9, 1000e-9, 900e-9], 2: [500e-9, -1.0, 450e-9]}  # s per particle-step
+    calls = []
+
+    def fake_run(path, output, threads):
+        import yaml
+        end = yaml.safe_load(Path(path).read_text())["run"]["end_time"]
+        calls.append((threads, end))
+        if end < 0.004:  # the compile run
+            return {"threads": threads, "n_fluid": 10, "steps": 1, "loop_seconds": 0.0}
+        n, steps = 1000, int(round(end / 1e-4))
+        k = sum(1 for t, e in calls if t == threads and e == 0.005) - 1  # this pass
+        cost = marginal[threads][k]
+        slope = cost if cost > 0 else -1e-6  # a pass whose difference is not > 0
+        loop = 2.0 + slope * n * steps  # start and end, then the steps
+        return {"threads": threads, "n_fluid": n, "steps": steps, "simulated_s": end,
+                "setup_seconds": 0.1, "loop_seconds": loop, "solver_seconds": loop,
+                "ns_per_particle_step": 1e9 * loop / (n * steps), "pairs": 1.0, "stages": 1}
+
+    monkeypatch.setattr(timing_module, "time_run", fake_run)
+    lines = []
+    result = timing_module.measure(scene(0.04, 0.005), scene(0.05, 0.001), [1, 2], repeats=3,
+                                   log=lines.append)
+    assert [(t, e) for t, e in calls[1:7]] == [(1, 0.005), (1, 0.01), (2, 0.005), (2, 0.01)] \
+        + [(1, 0.005), (1, 0.01)]  # T and 2T per count, the counts alternating
+    ns = result["ns_per_particle_step"]
+    assert ns["1"] == pytest.approx(900.0)  # the median of 800, 1000, 900: the fixed 2 s cancel
+    assert ns["2"] == pytest.approx(475.0)  # the non-positive pass dropped: 500, 450
+    assert result["ns_per_particle_step_range"]["1"] == pytest.approx([800.0, 1000.0])
+    assert any("dropped" in line for line in lines)
+    marginal[2] = [-1.0, -1.0, -1.0]
+    calls.clear()
+    with pytest.raises(ValueError, match="no positive cost"):
+        timing_module.measure(scene(0.04, 0.005), scene(0.05, 0.001), [1, 2], repeats=3,
+                              log=lines.append)
+    with pytest.raises(ValueError, match="repeats"):
+        timing_module.measure(scene(0.04, 0.005), scene(0.05, 0.001), [1], repeats=0)
+
+
+def test_timing_runs_the_scene_for_real():
+    # one pass on the coarse breakwater, long enough that the difference is well above the
+    # machine's noise: every field there, the alternation, the longer run twice as long
     import dataclasses
 
     from sphflume.flume.timing import measure
     from sphflume.scene.breakwater import composite_breakwater
 
-    def scene(dx):
-        s = composite_breakwater(d=0.326, H=0.12, T=1.3, dx=dx, end_time=0.01, warn=False)
+    def scene(dx, end):
+        s = composite_breakwater(d=0.326, H=0.12, T=1.3, dx=dx, end_time=end, warn=False)
         return dataclasses.replace(s, physics=dataclasses.replace(s.physics, settle_time=0.0))
 
-    lines = []
-    timing = measure(scene(0.04), scene(0.05), [1, 2], repeats=2, log=lines.append)
-    runs = timing["runs"]
-    # per pass and thread count a run to T and one to 2T, the thread counts alternating
-    assert [(r["threads"], r["length"]) for r in runs] == [
-        (1, "T"), (1, "2T"), (2, "T"), (2, "2T")] * 2
-    assert all(r["simulated_s"] == pytest.approx(0.01 if r["length"] == "T" else 0.02)
-               for r in runs)
-    for k in (1, 2):
-        mine = [m["ns_per_particle_step"] for m in timing["marginal"] if m["threads"] == k]
-        assert len(mine) == 2
-        assert timing["ns_per_particle_step"][str(k)] == pytest.approx(sum(mine) / 2)
-        assert timing["ns_per_particle_step_range"][str(k)] == [min(mine), max(mine)]
-    first = timing["marginal"][0]["ns_per_particle_step"]
-    short, long_ = runs[0], runs[1]
-    assert first == pytest.approx(1e9 * (long_["loop_seconds"] - short["loop_seconds"])
-                                  / (short["n_fluid"] * (long_["steps"] - short["steps"])))
-    assert len({r["n_fluid"] for r in runs}) == 1 and runs[0]["pairs"] > runs[0]["n_fluid"]
-    assert lines[0].startswith("compile or cache-load run")
-    with pytest.raises(ValueError, match="repeats"):
-        measure(scene(0.04), scene(0.05), [1], repeats=0)
+    result = measure(scene(0.04, 0.05), scene(0.05, 0.005), [1], repeats=1, log=lambda m: None)
+    short, long_ = result["runs"]
+    assert (short["length"], long_["length"]) == ("T", "2T")
+    assert short["simulated_s"] == pytest.approx(0.05) and long_["simulated_s"] == pytest.approx(0.1)
+    assert long_["steps"] > 1.5 * short["steps"] and short["n_fluid"] == long_["n_fluid"]
+    assert short["pairs"] > short["n_fluid"] and result["ns_per_particle_step"]["1"] > 0

@@ -20,4 +20,3 @@ cost:                    # the projection, cheap: from the runs' 0.04 m to 0.02 
   dx: 0.02
   end_time: 10.0
   timing_time: 0.02
-  repeats: 1

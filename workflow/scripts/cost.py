@@ -23,7 +23,8 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake object)
     Path(out.markdown).write_text(cost_markdown(table, totals, timing, list(cost["cores"])))
     machine = timing.get("machine", {})
     cost_projection(table, list(cost["cores"]), out.png,
-                    note=f"Cost per particle-step timed on {machine.get('cpu', 'this machine')} "
+                    note=f"Numerics: {timing.get('numerics', 'the study config')}. "
+                         f"Cost per particle-step timed on {machine.get('cpu', 'this machine')} "
                          f"({machine.get('cpus', '?')} CPUs); steps from each case's run at "
                          f"dx = {table.run_dx_m.iloc[0] * 1e3:g} mm.")
     print(f"wrote {out.table}, {out.markdown}, {out.png}; totals {totals}")

@@ -20,8 +20,11 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake object)
         return breakwater_from_config(config, d, H, dx=dx, end_time=cost["timing_time"],
                                       name=f"timing_d{d:g}_H{H:g}", warn=False)
 
-    timing = measure(scene_at(cost["dx"]), scene_at(COMPILE_DX), list(cost["threads"]),
+    scene = scene_at(cost["dx"])
+    timing = measure(scene, scene_at(COMPILE_DX), list(cost["threads"]),
                      repeats=cost["repeats"], log=print)
+    n = scene.numerics
+    timing["numerics"] = (f"{n.integrator}, CFL {n.cfl:g}, pair terms in {n.pair_precision}")
     model = ""
     try:
         with open("/proc/cpuinfo") as f:

@@ -188,7 +188,8 @@ def cost_markdown(table: pd.DataFrame, totals: dict, timing: dict, cores: list[i
     measured = "; ".join(f"{k} thread{'s' if k > 1 else ''}: {ns[k]:.0f} ns per particle-step"
                          + detail(k) for k in threads)
     lines += [
-        "How: particles counted from each case's scene at this dx; steps from the case's own "
+        (f"Numerics: {timing['numerics']}. " if timing.get("numerics") else "")
+        + "How: particles counted from each case's scene at this dx; steps from the case's own "
         "run at the study's dx (its mean time step scaled by the dx ratio, "
         f"dt ~ dx^{DT_DX_EXPONENT:g}); seconds per particle-step measured on this machine "
         f"by a short run of {timing.get('case', 'one case')} at this dx ({measured}; the "
