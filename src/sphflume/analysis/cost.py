@@ -222,6 +222,8 @@ def study_runs(summaries: list[dict], config: dict, target_dx: float) -> list[di
     """The rows :func:`projection_table` needs from the study's case summaries (their ``run``
     block) and config (end time; the scene of each case, whose fluid particles are counted at
     ``target_dx``)."""
+    # imported here: the scene package pulls in the solver's kernels, which the rest of this
+    # module (plain arithmetic on tables) does not need
     from sphflume.scene.breakwater import breakwater_from_config
 
     end_time = float(config["resolution"]["end_time"])
