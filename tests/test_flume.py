@@ -209,3 +209,9 @@ def test_a_finished_run_is_freed_without_the_garbage_collector(tmp_path):
         assert refs[0]() is None and refs[1]() is None
     finally:
         gc.enable()
+    # a solver kept without its run cannot move the paddle: it says so
+    job = FlumeRun(path, tmp_path / "again.nc", progress=False)
+    solver = job.solver
+    del job
+    with pytest.raises(RuntimeError, match="keep a reference to the run"):
+        solver.step()

@@ -176,7 +176,11 @@ class FlumeRun:
         method = weakref.WeakMethod(self._paddle_motion)
 
         def paddle_motion(t):
-            return method()(t)
+            bound = method()
+            if bound is None:
+                raise RuntimeError("the FlumeRun that drives this solver's paddle is gone: "
+                                   "keep a reference to the run while its solver steps")
+            return bound(t)
         return {PADDLE_GROUP: paddle_motion}
 
     def _paddle_motion(self, t):
