@@ -21,7 +21,6 @@ import time
 from pathlib import Path
 
 import numba
-import numpy as np
 
 from sphflume.flume.run import FlumeRun
 from sphflume.scene import write_scene
@@ -37,7 +36,7 @@ def flume_run(scene_path: Path, out: Path, threads: int):
     job.run()
     wall = time.perf_counter() - t0
     s = job.solver
-    pairs = float(np.mean(job.pair_samples)) if job.pair_samples else float(s.neighbour_pairs())
+    pairs = job.mean_neighbour_pairs()
     return wall, s.stats.compute_seconds, pairs, s.stats.steps, s.n
 
 

@@ -92,7 +92,7 @@ def main(argv=None):
     wall = loop + setup
     mean_dt = runs[0]["simulated_s"] / steps
     ns_ps = 1e9 * loop / (n * steps)
-    core_ns = 1e9 * solver * args.threads / (runs[0]["stages"] * pairs * steps)
+    core_ns = statistics.median(r["ns_per_interaction"] for r in runs)
     steps_total = args.end_time / (mean_dt * args.dt_ratio)
     hours = steps_total * n * ns_ps * 1e-9 / 3600.0
     print(f"breakwater d = {args.d:g} m, H = {args.H:g} m, dx = {args.dx:g} m, numerics "

@@ -1,10 +1,9 @@
 """Thin wrapper: time the breakwater at the projection's dx on this machine
 (sphflume.flume.timing.measure) -> JSON."""
 import json
-import os
-import platform
 import sys
 
+from sphflume.commands.info import collect
 from sphflume.flume.timing import COMPILE_DX, measure
 from sphflume.scene.breakwater import breakwater_from_config
 
@@ -25,15 +24,6 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake object)
                      repeats=cost["repeats"], log=print)
     n = scene.numerics
     timing["numerics"] = (f"{n.integrator}, CFL {n.cfl:g}, pair terms in {n.pair_precision}")
-    model = ""
-    try:
-        with open("/proc/cpuinfo") as f:
-            model = next((line.split(":", 1)[1].strip() for line in f
-                          if line.startswith("model name")), "")
-    except OSError:
-        pass
-    timing.update(case=f"d = {d:g} m, H = {H:g} m", dx_m=cost["dx"],
-                  machine={"node": platform.node(), "cpu": model or platform.processor(),
-                           "cpus": os.cpu_count()})
+    timing.update(case=f"d = {d:g} m, H = {H:g} m", dx_m=cost["dx"], machine=collect())
     with open(snakemake.output[0], "w") as f:  # noqa: F821
         json.dump(timing, f, indent=2)

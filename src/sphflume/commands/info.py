@@ -28,8 +28,19 @@ def collect() -> dict:
         "numba_threads": numba.config.NUMBA_NUM_THREADS,
         "numba_cache_dir": os.environ.get("NUMBA_CACHE_DIR", ""),
         "machine": platform.machine(),
+        "cpu": _cpu_model() or platform.processor(),
         "cpus": os.cpu_count(),
     }
+
+
+def _cpu_model() -> str:
+    """The CPU's model name from /proc/cpuinfo ('' where there is none)."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            return next((line.split(":", 1)[1].strip() for line in f
+                         if line.startswith("model name")), "")
+    except OSError:
+        return ""
 
 
 def run(args) -> int:

@@ -79,11 +79,13 @@ def run(args) -> int:
     def log(msg):
         print(f"sphflume run: {msg}", file=sys.stderr, flush=True)
 
-    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     threads = args.threads if args.threads is not None else numba.config.NUMBA_NUM_THREADS
-    warning = sharing_warning(threads, cpus or 1, runnable_besides_this())
-    if warning:
-        log(f"warning: {warning}")
+    if threads > 1:  # a one-thread run (every workflow case) is never warned: no sampling
+        cpus = (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+                else os.cpu_count())
+        warning = sharing_warning(threads, cpus or 1, runnable_besides_this())
+        if warning:
+            log(f"warning: {warning}")
 
     try:
         result = run_scene(args.scene, args.output, threads=args.threads, resume=args.resume,

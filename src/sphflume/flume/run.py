@@ -551,10 +551,17 @@ class FlumeRun:
         write_series(self.failure_path, ds)
         return self.failure_path
 
+    def mean_neighbour_pairs(self) -> float:
+        """Ordered fluid pairs within 2h, the mean of the run's samples (the solver's count now
+        where there is none yet): the denominator of the run's ns per interaction."""
+        if self.pair_samples:
+            return float(np.mean(self.pair_samples))
+        return float(self.solver.neighbour_pairs())
+
     def finish(self) -> RunResult:
         s = self.solver
         wall = self.wall_seconds_before + s.stats.compute_seconds
-        mean_pairs = float(np.mean(self.pair_samples)) if self.pair_samples else float(s.neighbour_pairs())
+        mean_pairs = self.mean_neighbour_pairs()
         interactions = s.stages_per_step * mean_pairs * max(s.stats.steps, 1)
         particle_steps = s.n * max(s.stats.steps, 1)
         if self.refined:  # the coarse phase at its own particle count and neighbours

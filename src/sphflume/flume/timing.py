@@ -28,22 +28,21 @@ def time_run(path: Path, output: Path, threads: int) -> dict:
     """Build and run the scene at ``path`` once (``FlumeRun``, output to ``output``) and return
     threads, n_fluid, steps, simulated_s, setup_seconds, loop_seconds (the run after set-up:
     solver, paddle, probes, output), solver_seconds, ns_per_particle_step (the loop's),
-    pairs (mean ordered fluid pairs within 2h over the run's samples) and stages (rate
-    evaluations per step)."""
+    ns_per_interaction (the run's own, ``RunResult``: solver core-ns per ordered pair) and
+    pairs (the run's mean ordered fluid pairs within 2h)."""
     start = time.perf_counter()
     job = FlumeRun(path, output, threads=threads, progress=False)
     setup = time.perf_counter() - start
-    job.run()
+    result = job.run()
     loop = time.perf_counter() - start - setup
     s = job.solver
     steps = s.stats.steps
-    pairs = (float(sum(job.pair_samples) / len(job.pair_samples)) if job.pair_samples
-             else float(s.neighbour_pairs()))
     return {"threads": threads, "n_fluid": int(s.n), "steps": int(steps),
             "simulated_s": float(s.time), "setup_seconds": setup, "loop_seconds": loop,
             "solver_seconds": float(s.stats.compute_seconds),
-            "ns_per_particle_step": 1e9 * loop / (s.n * steps), "pairs": pairs,
-            "stages": int(s.stages_per_step)}
+            "ns_per_particle_step": 1e9 * loop / (s.n * steps),
+            "ns_per_interaction": float(result.ns_per_interaction),
+            "pairs": job.mean_neighbour_pairs()}
 
 
 def measure(scene: Scene, coarse: Scene, threads: list[int], repeats: int = 1,
