@@ -371,11 +371,34 @@ def test_a_splash_above_the_open_top_flies_on_and_comes_back():
     assert solver.escaped_by_kind["x_max"] == 1 and solver.escaped_by_kind["top"] == 0
 
 
-def test_non_finite_state_stops_the_run():
-    solver = tanks.still_tank(width=0.4, depth=0.2, dx=0.02)
+@pytest.mark.parametrize("integrator", ["predictor_corrector", "verlet"])
+def test_non_finite_state_stops_the_run(integrator):
+    # the message names the particle and where it was at the start of the step (Verlet keeps
+    # only the positions of that start-of-step copy)
+    solver = tanks.still_tank(width=0.4, depth=0.2, dx=0.02, integrator=integrator)
+    x3, z3 = solver.x[3], solver.z[3]
     solver.rho[3] = np.nan
-    with pytest.raises(SimulationError, match="non-finite"):
+    with pytest.raises(SimulationError, match=rf"non-finite.*#3 from \({x3:.4g}, {z3:.4g}\)"):
         solver.step()
+
+
+def test_xsph_moves_particles_with_a_momentum_conserving_correction():
+    # XSPH (Monaghan 1989): the particles move with u_a + eps sum_b m_b/rho_ab W_ab (u_b - u_a),
+    # antisymmetric in a, b, so sum_a m_a (adv_a - u_a) = 0 while each particle's differs
+    solver = tanks.still_tank(width=0.4, depth=0.2, dx=0.02, xsph_epsilon=0.5)
+    rng = np.random.default_rng(3)
+    n = solver.n_active
+    solver.u[:n] += 0.05 * rng.standard_normal(n)
+    solver.w[:n] += 0.05 * rng.standard_normal(n)
+    adv_u, adv_w = solver._rates()
+    m = solver.mass[:n]
+    for adv, vel in ((adv_u, solver.u), (adv_w, solver.w)):
+        change = adv[:n] - vel[:n]
+        assert np.max(np.abs(change)) > 0.01  # a correction of the random field's size
+        assert abs(np.sum(m * change)) < 1e-12 * np.sum(m * np.abs(change))
+    mass = np.sum(solver.mass)
+    solver.run(solver.time + 5 * solver.dt)
+    assert np.all(np.isfinite(solver.x)) and np.sum(solver.mass) == mass
 
 
 def test_time_step_bounds_equal_the_per_particle_minima():

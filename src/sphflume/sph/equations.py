@@ -177,8 +177,8 @@ def fluid_fluid_rates(
     want_gradients (for SPS) and the pair's cell is flagged in ``sps_cells`` (uint8 per cell:
     the SPS region grown by one cell, so that a particle inside it meets all its neighbours;
     elsewhere the gradients are partial and unused); the XSPH velocity correction when
-    xsph_epsilon > 0; and, for the time step of Monaghan & Kos (1999),
-    visc_max[a] = max_b |h v_ab.r_ab / (r^2 + eta^2)|.
+    xsph_epsilon > 0 (xsph_u, xsph_w are not touched otherwise and may be empty); and, for
+    the time step of Monaghan & Kos (1999), visc_max[a] = max_b |h v_ab.r_ab / (r^2 + eta^2)|.
     With ``renormalized`` the density diffusion takes the linear part of rho_b - rho_a off
     with diffusion_gradient_x/z (renormalised_density_gradient of the previous stage) and the
     raw density-gradient sums sum_b V_b (rho_b - rho_a) grad_a W_ab go to raw_grad_x/z.
@@ -493,9 +493,6 @@ def fluid_fluid_rates(
         if xsph_epsilon > 0.0:
             xsph_u[a] = acc[a, 15]
             xsph_w[a] = acc[a, 16]
-        else:
-            xsph_u[a] = 0.0
-            xsph_w[a] = 0.0
         if renormalized:
             raw_grad_x[a] = acc[a, col_grad]
             raw_grad_z[a] = acc[a, col_grad + 1]

@@ -299,8 +299,11 @@ class Solver:
             self._wall_end[2][concave_vertex] = 0.0
         self.dudx, self.dudz, self.dwdx, self.dwdz = (np.zeros(n) for _ in range(4))
         self._sps_cells = sps_cells(g, params.sps_region)
-        self.xsph_u, self.xsph_w = np.zeros(n), np.zeros(n)
-        self.adv_u, self.adv_w = np.zeros(n), np.zeros(n)
+        # XSPH's sums and the advection velocity u + XSPH: only with xsph_epsilon > 0 (the
+        # pair loop leaves them alone otherwise, and the particles move with u, w)
+        n_xsph = n if params.xsph_epsilon > 0.0 else 0
+        self.xsph_u, self.xsph_w = np.zeros(n_xsph), np.zeros(n_xsph)
+        self.adv_u, self.adv_w = np.zeros(n_xsph), np.zeros(n_xsph)
         self.visc_max = np.zeros(n)
         self.order = np.zeros(n, dtype=np.int64)
         self.cell_start = np.zeros(g.n_cells + 1, dtype=np.int64)
@@ -308,10 +311,11 @@ class Solver:
         #: the thread count changes), one for the few wall particles
         self._sort_counts = np.zeros((g.n_cells + 1, 0), dtype=np.int64)
         self._wall_sort_counts = np.zeros((g.n_cells + 1, 1), dtype=np.int64)
-        self._scratch_fluid = np.zeros_like(self._fluid)
+        self._scratch_fluid = np.zeros((self._sorted_rows, n))  # the sort's gather
         self._scratch_ids = np.zeros_like(self._ids)
-        # start-of-step copy of x, z, u, w, rho (the first rows of _fluid)
-        self._y0_rows = np.zeros((5, n))
+        # start-of-step copy of x, z, u, w, rho (the first rows of _fluid): the
+        # predictor-corrector's y_n; Verlet keeps only x, z (for the guard's message)
+        self._y0_rows = np.zeros((2 if self._verlet else 5, n))
         self._y0 = dict(zip(("x", "z", "u", "w", "rho"), self._y0_rows))
         self.w_cell = np.zeros(walls.size, dtype=np.int64)
         self.w_order = np.zeros(walls.size, dtype=np.int64)
@@ -550,7 +554,7 @@ class Solver:
             self.rho[: self.n_active] = self._shepard_out[: self.n_active]
         n = self.n_active
         y0 = self._y0
-        self._y0_rows[:, :n] = self._fluid[:5, :n]
+        self._y0_rows[:, :n] = self._fluid[: self._y0_rows.shape[0], :n]
         if self._verlet:
             self._verlet_advance(dt, shepard_now)
         else:
