@@ -292,6 +292,27 @@ def test_cli_scene_check_and_config_errors(tmp_path, root):
                                   f"end <= 5; the run has no data after it)")
 
 
+@pytest.mark.parametrize("command, args, message", [
+    ("breakwater", ["--d", "0.326", "--H", "0.12", "--dx", "0"],
+     "composite_breakwater: dx = 0.0 is out of range (allowed: a finite number > 0)"),
+    ("breakwater", ["--d", "0.326", "--H", "0.12", "--dx", "nan"],
+     "composite_breakwater: dx = nan is out of range (allowed: a finite number > 0)"),
+    ("breakwater", ["--d", "0.326", "--H", "0.12", "--dx", "0.02", "--T", "0"],
+     "composite_breakwater: T = 0.0 is out of range (allowed: a finite number > 0)"),
+    ("flat", ["--depth", "0.3", "--H", "0.05", "--T", "1.3", "--dx", "0.02", "--length", "-1"],
+     "flat_flume: length = -1.0 is out of range (allowed: a finite number > 0)"),
+    ("tank", ["--width", "0", "--dx", "0.02"],
+     "still_tank: width = 0.0 is out of range (allowed: a finite number > 0)"),
+])
+def test_cli_scene_generators_name_a_bad_size(tmp_path, command, args, message):
+    # a zero spacing used to end in a ZeroDivisionError traceback, a NaN in "cannot convert
+    # float NaN to integer": the generators check their sizes first and name the argument
+    out = _cli("scene", command, *args, "-o", str(tmp_path / "s.yaml"), cwd=tmp_path)
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert out.stderr.strip() == f"sphflume scene {command}: {message}"
+    assert not (tmp_path / "s.yaml").exists()
+
+
 def test_a_shared_multi_thread_run_is_warned_about():
     # numba's OpenMP threads spin while they wait: two 2-thread runs on 2 cores were > 20x
     # slower than one alone; one thread per run, or a machine to itself, is not warned about

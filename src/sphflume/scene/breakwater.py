@@ -56,6 +56,20 @@ def _merge(base: dict, override: dict | None) -> dict:
     return out
 
 
+def _require_positive(where: str, **sizes) -> None:
+    """ValueError naming the first of ``sizes`` (argument name = value, SI units) that is not a
+    finite number > 0: a generator's own check of its arguments, before anything divides by
+    them or counts lattice nodes with them."""
+    for name, value in sizes.items():
+        try:
+            ok = math.isfinite(float(value)) and float(value) > 0.0
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:
+            raise ValueError(f"{where}: {name} = {value!r} is out of range "
+                             f"(allowed: a finite number > 0)")
+
+
 def face_on_lattice_offset(x_face: float, dx: float) -> float:
     """x of the fluid lattice's origin (m, within dx/2 of 0) that puts a vertical wall at
     ``x_face`` on a boundary between lattice cells, so that the column beside it starts dx/2
@@ -149,6 +163,7 @@ def composite_breakwater(
     unless ``numerics`` gives ``lattice_origin`` (the paddle then rests at x = 0). The gauges
     one and two wavelengths from the paddle move with it; the structure does not.
     """
+    _require_positive("composite_breakwater", d=d, H=H, T=T, dx=dx)
     dims = breakwater_dimensions(toe_x, mound_height, slope, berm_width, wall_crest)
     x_wall = dims["x_wall"]
     if not d > mound_height:
@@ -316,6 +331,8 @@ def flat_flume(
     and drift times 2 T and DEFAULT_DRIFT_PERIODS T), and
     ``base_dir`` is where a relative series file is read from.
     """
+    _require_positive("flat_flume", depth=depth, H=H, T=T, dx=dx,
+                      **({} if length is None else {"length": length}))
     num = _merge({"dx": dx, "h_factor": DEFAULT_H_FACTOR}, numerics)
     g = float(num.get("gravity", 9.81))
     wave_length = float(wavelength(T, depth, g))
@@ -377,6 +394,8 @@ def still_tank(
     on the left wall from the bed to the top (its hydrostatic force is rho0 g depth^2 / 2).
     ``refinement`` splits the particles during the run (probe and panel at the fine dx).
     """
+    _require_positive("still_tank", width=width, depth=depth, dx=dx,
+                      **({} if height is None else {"height": height}))
     height = 1.5 * depth if height is None else height
     num = _merge({"dx": dx}, numerics)
     dm = _measurement_dx(num["dx"], refinement)

@@ -30,9 +30,9 @@ def _validate(period, depth, g):
     period = np.asarray(period, dtype=float)
     depth = np.asarray(depth, dtype=float)
     if np.any(~np.isfinite(period)) or np.any(period <= 0.0):
-        raise ValueError(f"period must be finite and > 0 s, got {period!r}")
+        raise ValueError(f"period must be finite and > 0 s, got {period.tolist()!r}")
     if np.any(~np.isfinite(depth)) or np.any(depth <= 0.0):
-        raise ValueError(f"depth must be finite and > 0 m, got {depth!r}")
+        raise ValueError(f"depth must be finite and > 0 m, got {depth.tolist()!r}")
     if not (np.isfinite(g) and g > 0.0):
         raise ValueError(f"g must be finite and > 0 m/s^2, got {g!r}")
     return period, depth
