@@ -292,6 +292,16 @@ def test_cli_scene_check_and_config_errors(tmp_path, root):
                                   f"end <= 5; the run has no data after it)")
 
 
+def test_cli_analyse_a_file_that_is_not_netcdf(tmp_path, root):
+    bad = tmp_path / "forces.nc"
+    bad.write_text("not a netCDF file\n")
+    out = _cli("analyse", str(bad), "--config", str(root / "config" / "config.yaml"), "--case",
+               "d0.326_H0.12", "-o", str(tmp_path / "out"), cwd=tmp_path)
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1
+    assert out.stderr.startswith(f"sphflume analyse: error: cannot read {bad} as netCDF")
+
+
 @pytest.mark.parametrize("command, args, message", [
     ("breakwater", ["--d", "0.326", "--H", "0.12", "--dx", "0"],
      "composite_breakwater: dx = 0.0 is out of range (allowed: a finite number > 0)"),

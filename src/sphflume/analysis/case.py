@@ -69,15 +69,20 @@ RUN_ATTRIBUTES = ("case", "dx_m", "n_fluid", "n_wall", "steps", "threads", "wall
 def open_forces(path):
     """Open a ``forces.nc`` (or ``snapshots.nc``) file into memory as an xarray Dataset.
 
-    The only place the analysis opens solver output; swap for the io reader later.
+    The only place the analysis opens solver output. A file that is not netCDF raises an
+    OSError naming it (xarray's own message lists its backends over three lines).
     """
     import xarray as xr
 
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"simulation output not found: {path}")
-    with xr.open_dataset(path, decode_timedelta=False) as ds:
-        return ds.load()
+    try:
+        with xr.open_dataset(path, engine="netcdf4", decode_timedelta=False) as ds:
+            return ds.load()
+    except OSError as exc:
+        raise OSError(f"cannot read {path} as netCDF (is it a forces.nc of sphflume run?): "
+                      f"{exc}") from exc
 
 
 @dataclass
