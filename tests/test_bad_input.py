@@ -292,6 +292,16 @@ def test_cli_scene_check_and_config_errors(tmp_path, root):
                                   f"end <= 5; the run has no data after it)")
 
 
+def test_cli_run_into_a_directory_stops_before_the_run(tmp_path):
+    # it used to run the whole scene and then fail at the output's final rename
+    scene = tmp_path / "tank.yaml"
+    assert _cli("scene", "tank", "--dx", "0.05", "-o", str(scene), cwd=tmp_path).returncode == 0
+    out = _cli("run", str(scene), "-o", str(tmp_path), cwd=tmp_path)
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert out.stderr.strip() == (f"sphflume run: -o {tmp_path} is a directory; give the output "
+                                  f"file, e.g. -o {tmp_path / 'forces.nc'}")
+
+
 def test_cli_analyse_a_file_that_is_not_netcdf(tmp_path, root):
     bad = tmp_path / "forces.nc"
     bad.write_text("not a netCDF file\n")

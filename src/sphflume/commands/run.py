@@ -62,6 +62,10 @@ def run(args) -> int:
         load_scene(args.scene, warn=False)  # every input check before Numba starts
     except SceneError as exc:
         return input_error("sphflume run", exc)
+    if args.output.is_dir():  # found only at the final rename otherwise, after the whole run
+        print(f"sphflume run: -o {args.output} is a directory; give the output file, e.g. "
+              f"-o {args.output / 'forces.nc'}", file=sys.stderr)
+        return 2
     try:
         args.output.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
