@@ -187,6 +187,63 @@ def test_sigkill_mid_run_then_resume_gives_the_same_force_series(tmp_path):
     assert np.array_equal(a.paddle_position.values, b.paddle_position.values)
 
 
+def test_a_requested_stop_checkpoints_and_resume_gives_the_same_force_series(tmp_path):
+    # what SIGTERM / Ctrl-C do through run_scene's handlers: stop after the current step with a
+    # checkpoint (no checkpoint interval in the scene), nothing that looks complete; the resumed
+    # run ends with the uninterrupted run's series, bit for bit
+    from sphflume.flume.run import RunInterrupted
+
+    path = _scene(tmp_path, "stop", end_time=0.2, settle_time=0.0)
+    full = FlumeRun(path, tmp_path / "full" / "forces.nc", progress=False).run()
+    cut = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
+
+    def stop_at_step_40(solver):
+        if solver.step_count == 40:
+            cut.stop_requested = "SIGTERM"
+
+    cut.solver.observers.append(stop_at_step_40)
+    with pytest.raises(RunInterrupted, match=r"stopped by SIGTERM at t = .* \(step 40\)"):
+        cut.run()
+    assert not (tmp_path / "cut" / "forces.nc").exists()
+    resumed = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
+    assert resumed.restore() and resumed.solver.step_count == 40
+    resumed.run()
+    a = xr.open_dataset(full.forces_path, decode_timedelta=False)
+    b = xr.open_dataset(tmp_path / "cut" / "forces.nc", decode_timedelta=False)
+    assert np.array_equal(a.time.values, b.time.values)
+    assert np.array_equal(a.wall_force.values, b.wall_force.values)
+    assert np.array_equal(a.gauge_elevation.values, b.gauge_elevation.values)
+
+
+def test_sigterm_stops_the_command_with_a_checkpoint(tmp_path):
+    # a batch system's time limit (SLURM sends SIGTERM, then SIGKILL after KillWait) or a kill:
+    # the run saves its state and says how to go on; exit status 128 + 15
+    import signal
+    import subprocess
+    import sys
+
+    path = _scene(tmp_path, "term", end_time=0.3, settle_time=0.05)
+    out = tmp_path / "run" / "forces.nc"
+    cmd = [sys.executable, "-m", "sphflume", "run", str(path), "-o", str(out), "--quiet"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    lines = []
+    for line in proc.stderr:  # the handlers are in place before the settle is logged
+        lines.append(line)
+        if "settling the initial lattice" in line:
+            proc.send_signal(signal.SIGTERM)
+            break
+    rest = proc.communicate(timeout=300)[1]
+    assert proc.returncode == 128 + signal.SIGTERM, "".join(lines) + rest
+    assert "Traceback" not in rest
+    assert "SIGTERM: stopping after this step with a checkpoint" in rest
+    assert "run the same command with --resume to go on" in rest
+    assert not out.exists()
+    assert (out.with_name("forces.nc.checkpoint") / "checkpoint.npz").exists()
+    resumed = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr
+    assert xr.open_dataset(out, decode_timedelta=False).attrs["complete"] == "true"
+
+
 def test_run_rejects_bad_arguments(tmp_path, capsys):
     assert main(["run", str(tmp_path / "missing.yaml"), "-o", str(tmp_path / "x.nc")]) == 2
     assert "not found" in capsys.readouterr().err

@@ -77,7 +77,7 @@ def run(args) -> int:
         print(f"sphflume run: --threads must be <= {numba.config.NUMBA_NUM_THREADS} "
               f"(NUMBA_NUM_THREADS), got {args.threads}", file=sys.stderr)
         return 2
-    from sphflume.flume.run import run_scene
+    from sphflume.flume.run import RunInterrupted, run_scene
     from sphflume.sph.solver import SimulationError
 
     def log(msg):
@@ -93,9 +93,14 @@ def run(args) -> int:
 
     try:
         result = run_scene(args.scene, args.output, threads=args.threads, resume=args.resume,
-                           progress=not args.quiet, log=log)
+                           progress=not args.quiet, log=log, handle_signals=True)
     except SceneError as exc:
         return input_error("sphflume run", exc)
+    except RunInterrupted as exc:
+        import signal
+
+        log(f"{exc}; run the same command with --resume to go on")
+        return 128 + int(getattr(signal, exc.reason, signal.SIGTERM))
     except SimulationError as exc:
         print(f"sphflume run: simulation failed: {exc}", file=sys.stderr)
         if "failure_file" in exc.diagnostic:

@@ -50,6 +50,17 @@ class RunResult:
     escaped: int
 
 
+class RunInterrupted(Exception):
+    """The run stopped at a step boundary because it was asked to (``FlumeRun.stop_requested``,
+    set by a signal handler of :func:`run_scene`): its state is in a checkpoint next to the
+    output, from which ``resume`` goes on with the series an uninterrupted run would write."""
+
+    def __init__(self, reason: str, time: float, step: int, checkpoint_dir: Path):
+        self.reason, self.time, self.step, self.checkpoint_dir = reason, time, step, checkpoint_dir
+        super().__init__(f"stopped by {reason} at t = {time:.6g} s (step {step}); the state is "
+                         f"saved in {checkpoint_dir}")
+
+
 class Progress:
     """Progress to stderr: a live line on a terminal, a log line every `every` s otherwise."""
 
@@ -144,6 +155,9 @@ class FlumeRun:
         self.wall_seconds_before = 0.0
         self.progress = Progress(run.end_time) if progress else None
         self.log = log
+        #: set (to what asked, e.g. "SIGTERM") to stop after the current step with a checkpoint
+        #: (RunInterrupted); run_scene's signal handlers set it
+        self.stop_requested: str | None = None
         if self.paddle is not None:
             self.solver.set_motion(PADDLE_GROUP, self._motions()[PADDLE_GROUP])
 
@@ -350,6 +364,12 @@ class FlumeRun:
                 next_checkpoint += interval
                 if stop_at is not None and s.time >= stop_at:
                     return None
+            if self.stop_requested is not None:
+                self.save_checkpoint()
+                if self.progress:
+                    self.progress.update(s, force=True)
+                raise RunInterrupted(self.stop_requested, s.time, s.step_count,
+                                     self.checkpoint_dir)
             if self.progress:
                 self.progress.update(s)
         if self.progress:
@@ -586,11 +606,43 @@ class FlumeRun:
                          s.escaped_total)
 
 
-def run_scene(scene_path, output, threads=None, resume=False, progress=True, log=None):
-    """Run a scene file to ``output`` (forces.nc; snapshots.nc beside it). See module docs."""
+def _stop_on_signals(job: FlumeRun):
+    """Handlers for SIGTERM (a batch system's time limit, ``kill``) and SIGINT (Ctrl-C) that ask
+    ``job`` to stop after its current step with a checkpoint; a second SIGINT interrupts at
+    once. Returns the handlers they replace (for :func:`_restore_signals`)."""
+    import signal
+
+    def ask_to_stop(signum, frame):
+        name = signal.Signals(signum).name
+        if job.stop_requested is not None and signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        job.stop_requested = name
+        if job.log:
+            job.log(f"{name}: stopping after this step with a checkpoint "
+                    f"(Ctrl-C again to stop at once)")
+
+    return {sig: signal.signal(sig, ask_to_stop) for sig in (signal.SIGTERM, signal.SIGINT)}
+
+
+def _restore_signals(previous: dict):
+    import signal
+
+    for sig, handler in previous.items():
+        signal.signal(sig, handler)
+
+
+def run_scene(scene_path, output, threads=None, resume=False, progress=True, log=None,
+              handle_signals=False):
+    """Run a scene file to ``output`` (forces.nc; snapshots.nc beside it). See module docs.
+    With ``handle_signals`` (the ``sphflume run`` command; main thread only) SIGTERM and
+    SIGINT stop the run after the current step with a checkpoint: :class:`RunInterrupted`."""
+    import threading
+
     Path(output).parent.mkdir(parents=True, exist_ok=True)
     remove_stale_temporaries(Path(output).parent)
     job = FlumeRun(scene_path, output, threads=threads, progress=progress, log=log)
+    previous = ({} if not handle_signals or threading.current_thread() is not threading.main_thread()
+                else _stop_on_signals(job))
     try:
         if not (resume and job.restore()):
             job.settle()
@@ -601,3 +653,5 @@ def run_scene(scene_path, output, threads=None, resume=False, progress=True, log
     except SimulationError as exc:
         exc.diagnostic["failure_file"] = str(job.write_failure(exc))
         raise
+    finally:
+        _restore_signals(previous)
