@@ -244,6 +244,34 @@ def test_sigterm_stops_the_command_with_a_checkpoint(tmp_path):
     assert xr.open_dataset(out, decode_timedelta=False).attrs["complete"] == "true"
 
 
+def test_ctrl_c_asks_to_stop_then_interrupts_and_an_ignored_signal_stays_ignored():
+    # run_scene's handlers (in this process: a child started from a script's background job
+    # inherits SIGINT ignored, so a subprocess test could not rely on it)
+    import os
+    import signal
+    from types import SimpleNamespace
+
+    from sphflume.flume.run import _restore_signals, _stop_on_signals
+
+    job = SimpleNamespace(stop_requested=None, log=None)
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        previous = _stop_on_signals(job)
+        os.kill(os.getpid(), signal.SIGINT)
+        assert job.stop_requested == "SIGINT"
+        with pytest.raises(KeyboardInterrupt):
+            os.kill(os.getpid(), signal.SIGINT)
+        _restore_signals(previous)
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        previous = _stop_on_signals(job)
+        assert signal.SIGINT not in previous
+        assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+        _restore_signals(previous)
+    finally:
+        signal.signal(signal.SIGINT, before)
+
+
 def test_run_rejects_bad_arguments(tmp_path, capsys):
     assert main(["run", str(tmp_path / "missing.yaml"), "-o", str(tmp_path / "x.nc")]) == 2
     assert "not found" in capsys.readouterr().err

@@ -609,7 +609,8 @@ class FlumeRun:
 def _stop_on_signals(job: FlumeRun):
     """Handlers for SIGTERM (a batch system's time limit, ``kill``) and SIGINT (Ctrl-C) that ask
     ``job`` to stop after its current step with a checkpoint; a second SIGINT interrupts at
-    once. Returns the handlers they replace (for :func:`_restore_signals`)."""
+    once. A signal ignored at the start stays ignored. Returns the handlers they replace (for
+    :func:`_restore_signals`)."""
     import signal
 
     def ask_to_stop(signum, frame):
@@ -621,7 +622,10 @@ def _stop_on_signals(job: FlumeRun):
             job.log(f"{name}: stopping after this step with a checkpoint "
                     f"(Ctrl-C again to stop at once)")
 
-    return {sig: signal.signal(sig, ask_to_stop) for sig in (signal.SIGTERM, signal.SIGINT)}
+    # a signal the process was started ignoring (nohup, a background job of a script) stays
+    # ignored, as Python itself leaves SIGINT then
+    return {sig: signal.signal(sig, ask_to_stop) for sig in (signal.SIGTERM, signal.SIGINT)
+            if signal.getsignal(sig) is not signal.SIG_IGN}
 
 
 def _restore_signals(previous: dict):
