@@ -215,6 +215,36 @@ def test_a_requested_stop_checkpoints_and_resume_gives_the_same_force_series(tmp
     assert np.array_equal(a.gauge_elevation.values, b.gauge_elevation.values)
 
 
+def test_a_checkpoint_is_resumed_only_by_its_own_scene(tmp_path):
+    # the workflow always passes --resume: after a killed run and an edited case (here H, which
+    # keeps the particle count) the old checkpoint would have been resumed silently, a state of
+    # another case; another fluid crashed on the array shapes. A longer run.end_time resumes
+    from sphflume.flume.run import RunInterrupted
+
+    path = _scene(tmp_path, "own", end_time=0.2, settle_time=0.0)
+    out = tmp_path / "run" / "forces.nc"
+    cut = FlumeRun(path, out, progress=False)
+    cut.solver.observers.append(
+        lambda solver: setattr(cut, "stop_requested", "SIGTERM") if solver.step_count == 20
+        else None)
+    with pytest.raises(RunInterrupted):
+        cut.run()
+    other = _scene(tmp_path, "own", end_time=0.2, height=0.10, settle_time=0.0)  # same file
+    assert other == path
+    logged = []
+    assert not FlumeRun(path, out, progress=False, log=logged.append).restore()
+    assert any("was written for another scene" in line for line in logged), logged
+    assert any("starting at t = 0" in line for line in logged), logged
+    import yaml
+
+    _scene(tmp_path, "own", end_time=0.2, settle_time=0.0)  # the first scene, run longer:
+    doc = yaml.safe_load(path.read_text())
+    doc["run"]["end_time"] = 0.5  # (the generator would also move its snapshot window)
+    path.write_text(yaml.safe_dump(doc))
+    longer = FlumeRun(path, out, progress=False)
+    assert longer.restore() and longer.solver.step_count == 20
+
+
 def test_sigterm_stops_the_command_with_a_checkpoint(tmp_path):
     # a batch system's time limit (SLURM sends SIGTERM, then SIGKILL after KillWait) or a kill:
     # the run saves its state and says how to go on; exit status 128 + 15

@@ -27,7 +27,7 @@ from sphflume.probes import Probes
 from sphflume.probes.measure import flume_level
 from sphflume.provenance import git_revision, physics_hash
 from sphflume.scene import load_scene
-from sphflume.scene.loader import dump_scene
+from sphflume.scene.loader import dump_scene, scene_to_dict
 from sphflume.sph.solver import ESCAPE_KINDS, SimulationError, particles_text
 from sphflume.waves.paddle import ABSORPTION_GAUGE_DX
 
@@ -272,9 +272,25 @@ class FlumeRun:
             arrays["run.snapshot_ids"] = self.snapshot_ids.copy()
         return arrays
 
+    def scene_hash(self) -> str:
+        """SHA-256 of the resolved scene without the fields a resumed run may change (name,
+        description, run.end_time, run.checkpoint_interval): a checkpoint is resumed only by
+        the scene that wrote it (with another fluid, paddle or wave it would go on silently
+        from a state of another case)."""
+        import hashlib
+        import json
+
+        doc = scene_to_dict(self.scene)
+        for key in ("name", "description"):
+            doc.pop(key, None)
+        for key in ("end_time", "checkpoint_interval"):
+            doc.get("run", {}).pop(key, None)
+        text = json.dumps(doc, sort_keys=True, default=repr)
+        return hashlib.sha256(text.encode()).hexdigest()
+
     def save_checkpoint(self):
         s = self.solver
-        meta = {"time": s.time, "step": s.step_count, "dt": s.dt,
+        meta = {"time": s.time, "step": s.step_count, "dt": s.dt, "scene_hash": self.scene_hash(),
                 "escaped_total": s.escaped_total, "escaped_by_kind": dict(s.escaped_by_kind),
                 "stat_steps": s.stats.steps,
                 "verlet_restart": s.verlet_restart, "dt_previous": s.dt_previous,
@@ -290,8 +306,21 @@ class FlumeRun:
         """Continue from the newest valid checkpoint; False if there is none."""
         if not self.checkpoint_dir.is_dir():
             return False
-        found = load_latest_checkpoint(self.checkpoint_dir, physics_hash=physics_hash())
+        import warnings
+
+        with warnings.catch_warnings(record=True) as skipped:  # the candidates it skips, why
+            warnings.simplefilter("always")
+            found = load_latest_checkpoint(self.checkpoint_dir, physics_hash=physics_hash(),
+                                           scene_hash=self.scene_hash())
+        for w in skipped:
+            if self.log:
+                self.log(str(w.message))
+            else:
+                warnings.warn(str(w.message), w.category, stacklevel=2)
         if found is None:
+            if self.log:
+                self.log(f"no checkpoint of this scene and code in {self.checkpoint_dir}: "
+                         f"starting at t = 0")
             return False
         path, arrays, meta = found
         if "refinement" in meta:  # a checkpoint after the split: go on at the fine spacing

@@ -114,13 +114,14 @@ def save_checkpoint(path: str | os.PathLike, arrays: Mapping[str, np.ndarray],
     return path
 
 
-def load_checkpoint(path: str | os.PathLike, *, physics_hash: str | None = None
-                    ) -> tuple[dict[str, np.ndarray], dict]:
+def load_checkpoint(path: str | os.PathLike, *, physics_hash: str | None = None,
+                    scene_hash: str | None = None) -> tuple[dict[str, np.ndarray], dict]:
     """Read and verify a checkpoint; returns ``(arrays, meta)``.
 
     Raises :class:`CheckpointError` (naming the file) if it is missing, unreadable, truncated,
     of another format version, or if its contents do not match the stored SHA-256; and
-    :class:`CheckpointMismatchError` if ``physics_hash`` is given and differs from the file's.
+    :class:`CheckpointMismatchError` if ``physics_hash`` or ``scene_hash`` is given and differs
+    from the file's (a file without a ``scene_hash`` entry differs from any).
     """
     path = Path(path)
     if not path.is_file():
@@ -157,22 +158,28 @@ def load_checkpoint(path: str | os.PathLike, *, physics_hash: str | None = None
         raise CheckpointMismatchError(
             f"checkpoint {path} was written by other physics (physics_hash "
             f"{meta.get('physics_hash')!r}, this code {physics_hash!r}); not resuming from it")
+    if scene_hash is not None and meta.get("scene_hash") != scene_hash:
+        raise CheckpointMismatchError(
+            f"checkpoint {path} was written for another scene (scene_hash "
+            f"{meta.get('scene_hash')!r}, this scene {scene_hash!r}); not resuming from it")
     return arrays, meta
 
 
 def latest_checkpoint(directory: str | os.PathLike, name: str = "checkpoint.npz", *,
-                      physics_hash: str | None = None) -> Path | None:
+                      physics_hash: str | None = None, scene_hash: str | None = None
+                      ) -> Path | None:
     """The newest valid checkpoint among ``directory/name`` and its ``.prev`` twin, or None.
 
     Each candidate is fully verified (:func:`load_checkpoint`); invalid ones are skipped
     (a warning says why). "Newest" means the larger simulated time, then step.
     """
-    found = load_latest_checkpoint(directory, name, physics_hash=physics_hash)
+    found = load_latest_checkpoint(directory, name, physics_hash=physics_hash,
+                                   scene_hash=scene_hash)
     return None if found is None else found[0]
 
 
 def load_latest_checkpoint(directory: str | os.PathLike, name: str = "checkpoint.npz", *,
-                           physics_hash: str | None = None
+                           physics_hash: str | None = None, scene_hash: str | None = None
                            ) -> tuple[Path, dict[str, np.ndarray], dict] | None:
     """Like :func:`latest_checkpoint`, but returns ``(path, arrays, meta)`` (one read)."""
     import warnings
@@ -183,7 +190,8 @@ def load_latest_checkpoint(directory: str | os.PathLike, name: str = "checkpoint
         if not candidate.exists():
             continue
         try:
-            arrays, meta = load_checkpoint(candidate, physics_hash=physics_hash)
+            arrays, meta = load_checkpoint(candidate, physics_hash=physics_hash,
+                                           scene_hash=scene_hash)
         except CheckpointError as exc:
             warnings.warn(f"skipping checkpoint: {exc}", RuntimeWarning, stacklevel=2)
             continue
