@@ -13,7 +13,8 @@ def register(sub) -> None:
     p.add_argument("-o", "--output", type=Path, required=True, help="output netCDF (forces)")
     p.add_argument("--threads", type=int, default=None, help="Numba threads (default: all)")
     p.add_argument("--resume", action="store_true",
-                   help="continue from the newest valid checkpoint next to the output")
+                   help="continue from the newest valid checkpoint next to the output "
+                        "(written by this scene and code; SIGTERM and Ctrl-C write one)")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=run)
 
