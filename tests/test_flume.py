@@ -24,6 +24,16 @@ def _scene(tmp_path, name, end_time, height=0.12, numerics=None, **run):
     return path
 
 
+def _assert_same_series(path_a, path_b, *names):
+    """The two forces files have bitwise the same time axis and the named series."""
+    with xr.open_dataset(path_a, decode_timedelta=False) as a, \
+            xr.open_dataset(path_b, decode_timedelta=False) as b:
+        assert np.array_equal(a.time.values, b.time.values)
+        for name in names:
+            assert np.array_equal(a[name].values, b[name].values), name
+        return dict(b.attrs)
+
+
 @pytest.fixture(scope="module")
 def still_run(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("still")
@@ -143,11 +153,8 @@ def test_resume_gives_the_same_force_series(tmp_path, integrator, diffusion_form
     if integrator == "verlet":
         assert not resumed.solver.verlet_restart  # goes on with the leapfrog, no Euler step
     resumed.run()
-    a = xr.open_dataset(full.forces_path, decode_timedelta=False)
-    b = xr.open_dataset(tmp_path / "cut" / "forces.nc", decode_timedelta=False)
-    assert np.array_equal(a.time.values, b.time.values)
-    assert np.array_equal(a.wall_force.values, b.wall_force.values)
-    assert np.array_equal(a.paddle_position.values, b.paddle_position.values)
+    _assert_same_series(full.forces_path, tmp_path / "cut" / "forces.nc", "wall_force",
+                        "paddle_position")
 
 
 def test_sigkill_mid_run_then_resume_gives_the_same_force_series(tmp_path):
@@ -178,13 +185,9 @@ def test_sigkill_mid_run_then_resume_gives_the_same_force_series(tmp_path):
     job = FlumeRun(path, tmp_path / "full" / "forces.nc", progress=False)
     job.settle()  # as run_scene does (sets the paddle's gauge datum)
     full = job.run()
-    a = xr.open_dataset(full.forces_path, decode_timedelta=False)
-    b = xr.open_dataset(out, decode_timedelta=False)
-    assert b.attrs["complete"] == "true"
-    assert np.array_equal(a.time.values, b.time.values)
-    assert np.array_equal(a.wall_force.values, b.wall_force.values)
-    assert np.array_equal(a.gauge_elevation.values, b.gauge_elevation.values)
-    assert np.array_equal(a.paddle_position.values, b.paddle_position.values)
+    attrs = _assert_same_series(full.forces_path, out, "wall_force", "gauge_elevation",
+                                "paddle_position")
+    assert attrs["complete"] == "true"
 
 
 def test_a_requested_stop_checkpoints_and_resume_gives_the_same_force_series(tmp_path):
@@ -208,11 +211,8 @@ def test_a_requested_stop_checkpoints_and_resume_gives_the_same_force_series(tmp
     resumed = FlumeRun(path, tmp_path / "cut" / "forces.nc", progress=False)
     assert resumed.restore() and resumed.solver.step_count == 40
     resumed.run()
-    a = xr.open_dataset(full.forces_path, decode_timedelta=False)
-    b = xr.open_dataset(tmp_path / "cut" / "forces.nc", decode_timedelta=False)
-    assert np.array_equal(a.time.values, b.time.values)
-    assert np.array_equal(a.wall_force.values, b.wall_force.values)
-    assert np.array_equal(a.gauge_elevation.values, b.gauge_elevation.values)
+    _assert_same_series(full.forces_path, tmp_path / "cut" / "forces.nc", "wall_force",
+                        "gauge_elevation")
 
 
 def test_a_checkpoint_is_resumed_only_by_its_own_scene(tmp_path):
