@@ -302,6 +302,30 @@ def test_ctrl_c_asks_to_stop_then_interrupts_and_an_ignored_signal_stays_ignored
         signal.signal(signal.SIGINT, before)
 
 
+def test_two_ctrl_c_stop_the_command_at_once_without_a_traceback(tmp_path):
+    # SIGINT reset to its default in the child (a script's background job would ignore it)
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    path = _scene(tmp_path, "int", end_time=0.3, settle_time=0.5)  # both signals in the settle
+    cmd = [sys.executable, "-m", "sphflume", "run", str(path), "-o",
+           str(tmp_path / "run" / "forces.nc"), "--quiet"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    for line in proc.stderr:
+        if "settling the initial lattice" in line:
+            proc.send_signal(signal.SIGINT)
+            time.sleep(0.05)
+            proc.send_signal(signal.SIGINT)
+            break
+    rest = proc.communicate(timeout=300)[1]
+    assert proc.returncode == 130, rest
+    assert "Traceback" not in rest and "SIGINT: stopping after this step" in rest
+    assert "interrupted; --resume goes on from the last checkpoint" in rest
+
+
 def test_run_rejects_bad_arguments(tmp_path, capsys):
     assert main(["run", str(tmp_path / "missing.yaml"), "-o", str(tmp_path / "x.nc")]) == 2
     assert "not found" in capsys.readouterr().err

@@ -102,6 +102,9 @@ def run(args) -> int:
 
         log(f"{exc}; run the same command with --resume to go on")
         return 128 + int(getattr(signal, exc.reason, signal.SIGTERM))
+    except KeyboardInterrupt:  # a second Ctrl-C: out at once, without a checkpoint of this step
+        log("interrupted; --resume goes on from the last checkpoint, if the run wrote one")
+        return 130
     except SimulationError as exc:
         print(f"sphflume run: simulation failed: {exc}", file=sys.stderr)
         if "failure_file" in exc.diagnostic:
