@@ -55,6 +55,27 @@ def test_clean_window_and_flume_lengths(tmp_path):
     assert clean_window([T], D, 2.0, flume.walls[0].vertices[1][0], T)[2] >= 8.0
 
 
+def test_reflection_margin_lengthens_the_flume_by_the_reflected_fronts_lead(tmp_path):
+    from sphflume.validation.waves import reflection_margin
+    assert reflection_margin(2.6, 1.3, 3.0) == pytest.approx(1.3 + 3.9)
+    assert reflection_margin(1.3, 1.3, 0.0) == pytest.approx(0.65)
+    record = tmp_path / "r.csv"
+    t = np.arange(260) / 50.0
+    record.write_text("time,elevation\n" + "".join(
+        f"{a!r},{0.04 * float(np.cos(2 * np.pi * a / T))!r}\n" for a in t.tolist()))
+    margin = reflection_margin(2.6, T)
+    plain = coupling_flume(record, [T], 1.0, 6.0, 0.03, warn=False)
+    longer = coupling_flume(record, [T], 1.0, 6.0, 0.03, margin_time=margin, warn=False)
+    # the reflection is back at x_c a margin later: the flume longer by c_g * margin / 2
+    t_plain = clean_window([T], D, 1.0, plain.walls[0].vertices[1][0], 2.6)[2]
+    t_longer = clean_window([T], D, 1.0, longer.walls[0].vertices[1][0], 2.6)[2]
+    assert t_plain >= 6.0 and t_longer >= 6.0 + margin
+    assert t_longer - t_plain == pytest.approx(margin, abs=2 * 0.03 / group_velocity(T, D))
+    flume = harmonic_flume(0.12, T, D, 0.03, 1, [0.5, 2.0], 8.0, ramp_time=T,
+                           margin_time=reflection_margin(T, T), warn=False)
+    assert clean_window([T], D, 2.0, flume.walls[0].vertices[1][0], T)[2] >= 8.0 + 4.55
+
+
 def test_wavelength_band_takes_the_gauges_one_to_two_wavelengths_out():
     # the regular-wave check's band: 1-2 L from the paddle, L = 2.0232 m at T = 1.3 s, h = 0.326 m
     from sphflume.validation.waves import wavelength_band

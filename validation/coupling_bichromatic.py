@@ -14,7 +14,8 @@ Z_next = Z_target^2 / Z_measured), then the flume is run again from the start an
 against the same target.
 
 Usage: python validation/coupling_bichromatic.py [--dx 0.025] [--threads N]
-           [--amplitude-scale 1.0] [--calibrate] [--out validation/out/coupling]
+           [--amplitude-scale 1.0] [--calibrate] [--margin-periods 3]
+           [--out validation/out/coupling]
 Writes target.csv (the record), scene.yaml, forces.nc, components.csv, summary.json and
 coupling.png into --out (the calibrated pass: the same in --out/calibrated, its driving
 record as drive.csv), and prints the numbers.
@@ -31,7 +32,8 @@ import xarray as xr
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import clean_window, coupling_flume, harmonic_amplitudes, run_flume
+from sphflume.validation.waves import (clean_window, coupling_flume, harmonic_amplitudes,
+                                       reflection_margin, run_flume)
 from sphflume.waves.coupling import calibrate_components, decompose
 
 DEPTH = 0.326
@@ -61,7 +63,13 @@ def main(argv=None) -> int:
                     help="turn the paddle's active absorption off (diagnostic)")
     ap.add_argument("--calibrate", action="store_true",
                     help="then correct the driving record per component and run again")
+    ap.add_argument("--margin-periods", type=float, default=3.0,
+                    help="longest periods (beyond half the ramp) by which the end-wall "
+                         "reflection comes back after the window (0: the front at c_g just at "
+                         "the window's end, as before 2026-12-24)")
     args = ap.parse_args(argv)
+    if args.margin_periods < 0:
+        ap.error(f"--margin-periods must be >= 0, got {args.margin_periods:g}")
     amplitudes = AMPLITUDES * args.amplitude_scale
     args.out.mkdir(parents=True, exist_ok=True)
     t_rec = np.arange(260) / 50.0  # two common periods (5.2 s) at 50 Hz
@@ -105,8 +113,9 @@ def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) 
     """Run the flume driven by ``record``, judge the gauge at x_c against the target."""
     ramp = 2.0 * PERIODS.max()
     t0, t1, _ = clean_window(PERIODS, DEPTH, X_COUPLING, 1.0, ramp, duration=2.6)
+    margin = reflection_margin(ramp, PERIODS.max(), args.margin_periods)
     scene = coupling_flume(record.resolve(), PERIODS, X_COUPLING, t1, args.dx, depth=DEPTH,
-                           height=2 * amplitudes.sum(), ramp_time=ramp,
+                           height=2 * amplitudes.sum(), ramp_time=ramp, margin_time=margin,
                            absorption=not args.no_absorption, warn=False)
     length = scene.walls[0].vertices[1][0]
     t_refl = clean_window(PERIODS, DEPTH, X_COUPLING, length, ramp, duration=2.6)[2]
@@ -151,7 +160,7 @@ def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) 
               f"T = {T:.4f} s: measured / reference {r:.3f}, phase {e:+.1f} deg")
     summary = {"record": record.name, "dx_m": args.dx, "absorption": not args.no_absorption,
                "flume_length_m": length, "x_coupling_m": X_COUPLING,
-               "window_s": [t0, t1], "reflection_back_s": t_refl,
+               "window_s": [t0, t1], "reflection_back_s": t_refl, "margin_time_s": margin,
                "n_fluid": int(job.solver.n), "steps": result.steps, "wall_seconds": wall,
                "periods_s": PERIODS.tolist(), "amplitudes_m": amplitudes.tolist(),
                "amplitude_ratio": ratio.tolist(),

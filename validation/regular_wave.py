@@ -37,7 +37,8 @@ import xarray as xr
 from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.validation.waves import (clean_window, harmonic_amplitudes, harmonic_flume,
-                                      key_values, run_flume, wavelength_band)
+                                       key_values, reflection_margin, run_flume,
+                                       wavelength_band)
 from sphflume.waves.dispersion import wavenumber
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.06, 1.3
@@ -93,7 +94,7 @@ def main(argv=None) -> int:
     # reflection at the far gauges in the second half of the window: heights modulated +-25 %
     # with half a wavelength along the flume, a partly standing wave)
     scene = harmonic_flume(height, period, DEPTH, args.dx, 1, gauges.tolist(), t1,
-                           ramp_time=ramp, margin_time=0.5 * ramp + period,
+                           ramp_time=ramp, margin_time=reflection_margin(ramp, period, 1.0),
                            physics=physics or None, numerics=numerics or None, warn=False)
     path = write_scene(scene, out / "scene.yaml")
     print(f"H = {height:g} m, T = {period:g} s, dx = {args.dx:g} m, window {t0:.2f}-{t1:.2f} s, "

@@ -16,6 +16,7 @@ fitted beat (``fitted_modulation_ratio``), which gauge scatter of +-1 mm and the
 decay along the flume do not inflate.
 
 Usage: python validation/second_order_harmonics.py [--dx 0.03] [--threads N]
+                                                     [--margin-periods 3]
                                                      [--out validation/out/second_order]
 Writes scene_order{1,2}.yaml, forces_order{1,2}.nc, harmonics.csv, summary.json and
 second_order.png into --out, and prints the numbers.
@@ -34,7 +35,8 @@ from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.validation.waves import (beat_modulation, bound_and_free, clean_window,
                                        harmonic_amplitudes, harmonic_flume, modulation,
-                                       run_flume, second_harmonic_wavenumbers)
+                                       reflection_margin, run_flume,
+                                       second_harmonic_wavenumbers)
 from sphflume.waves.linear import group_velocity, piston_transfer_kh
 from sphflume.waves.second_order import (madsen_second_order_amplitude,
                                          stokes_second_harmonic_amplitude)
@@ -54,9 +56,9 @@ def theory_first_order(x):
     return np.abs(a2 * np.exp(-1j * k_b * x) - free * np.exp(-1j * k_f * x)), a2, free
 
 
-def run_order(order, dx, t_end, threads, out):
+def run_order(order, dx, t_end, threads, out, margin_time=0.0):
     scene = harmonic_flume(HEIGHT, PERIOD, DEPTH, dx, order, GAUGES.tolist(), t_end,
-                           ramp_time=RAMP, warn=False)
+                           ramp_time=RAMP, margin_time=margin_time, warn=False)
     path = write_scene(scene, out / f"scene_order{order}.yaml")
     _, result, wall = run_flume(path, out / f"forces_order{order}.nc", threads,
                                 label=f"order {order}: flume "
@@ -69,7 +71,14 @@ def main(argv=None) -> int:
     ap.add_argument("--dx", type=float, default=0.03)
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/second_order"))
+    ap.add_argument("--margin-periods", type=float, default=3.0,
+                    help="periods (beyond half the ramp) by which the flume's end-wall "
+                         "reflection comes back after the window (0: the front at c_g just "
+                         "at the window's end, as before 2026-12-24)")
     args = ap.parse_args(argv)
+    if args.margin_periods < 0:
+        ap.error(f"--margin-periods must be >= 0, got {args.margin_periods:g}")
+    margin = reflection_margin(RAMP, PERIOD, args.margin_periods)
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
     slow = float(group_velocity(0.5 * PERIOD, DEPTH))
@@ -79,9 +88,9 @@ def main(argv=None) -> int:
           f"dx = {args.dx:g} m", flush=True)
     k_b, k_f = second_harmonic_wavenumbers(PERIOD, DEPTH)
     rows, summary = {}, {"dx_m": args.dx, "window_s": [t0, t1], "gauges_m": GAUGES.tolist(),
-                         "runs": {}}
+                         "margin_time_s": margin, "runs": {}}
     for order in (1, 2):
-        result, wall, scene = run_order(order, args.dx, t1, args.threads, out)
+        result, wall, scene = run_order(order, args.dx, t1, args.threads, out, margin)
         ds = xr.open_dataset(result.forces_path, decode_timedelta=False)
         t = ds.time.values
         inside = (t >= t0) & (t < t1)
@@ -93,12 +102,15 @@ def main(argv=None) -> int:
         rows[order] = z
         summary["runs"][order] = {
             "modulation": m, "fitted_modulation": m_fit,
+            # the primary's own swing along the gauges: a reflection in the window shows here
+            "first_harmonic_modulation": modulation(np.abs(z[:, 0])),
             "bound_amplitude_m": abs(bound), "free_amplitude_m": abs(free),
             "first_harmonic_mean_m": float(np.abs(z[:, 0]).mean()),
             "second_harmonic_mean_m": float(np.abs(z[:, 1]).mean()),
             "wall_seconds": wall, "steps": result.steps,
             "flume_length_m": scene.walls[0].vertices[1][0]}
-        print(f"order {order}: |Z1| mean {np.abs(z[:, 0]).mean() * 1e3:.2f} mm, |Z2| "
+        print(f"order {order}: |Z1| mean {np.abs(z[:, 0]).mean() * 1e3:.2f} mm (modulation "
+              f"{modulation(np.abs(z[:, 0])):.3f}), |Z2| "
               f"{np.abs(z[:, 1]).min() * 1e3:.2f}-{np.abs(z[:, 1]).max() * 1e3:.2f} mm, "
               f"modulation {m:.3f}; fit: bound {abs(bound) * 1e3:.2f} mm, free "
               f"{abs(free) * 1e3:.2f} mm, beat modulation {m_fit:.3f}; wall {wall:.0f} s",

@@ -11,7 +11,8 @@
   the primary wave (wavenumber 2k) and the free part (wavenumber k_2 of 2 omega).
 - :func:`wavelength_band`: the gauges 1-2 wavelengths from the paddle (issue #4's band).
 - :func:`clean_window`: a window in which the slowest wave of interest has reached the
-  farthest gauge and no wave reflected by the end wall has come back to the gauges.
+  farthest gauge and no wave reflected by the end wall has come back to the gauges;
+  :func:`reflection_margin`: the time to add to it for the reflected front's lead.
 
 Conventions: eta(t) = mean + Re{sum Z_n exp(i omega_n t)}, so a cos(omega t + phi) has
 Z = a exp(i phi); along a flume, a wave travelling +x has Z(x) = A exp(-i k x).
@@ -33,7 +34,7 @@ from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS
 
 __all__ = ["run_flume", "key_values", "harmonic_amplitudes", "bound_and_free", "beat_modulation",
            "modulation", "clean_window", "wavelength_band", "coupling_flume", "harmonic_flume",
-           "second_harmonic_wavenumbers"]
+           "second_harmonic_wavenumbers", "reflection_margin"]
 
 
 def bound_and_free(x, z2, k_bound: float, k_free: float) -> tuple[complex, complex]:
@@ -94,6 +95,22 @@ def clean_window(periods, depth: float, x_far: float, flume_length: float, ramp_
     return t_start, t_end, t_reflected
 
 
+def reflection_margin(ramp_time: float, period: float, periods_of_spread: float = 3.0) -> float:
+    """Time (s) to keep between a window's end and :func:`clean_window`'s ``t_reflected``.
+
+    ``t_reflected`` follows the reflected train's front at the group velocity from half the
+    ramp, where its envelope is half grown. Its first part leaves with the ramp's start (half
+    the ramp earlier), and dispersion spreads a front ahead of the group velocity: over a
+    distance X the envelope of a step-started train rises over about sqrt(|omega''| X / c_g)
+    (a Fresnel integral; omega'' = dc_g/dk), 2.4 m or 2.0 s for T = 1.3 s, h = 0.326 m after
+    9 m, which the ramp's smoothing shortens. So: half the ramp plus ``periods_of_spread``
+    periods. Measured on the second-order check's 16 gauges (d = 0.326 m, T = 1.3 s): with no
+    margin the first harmonic swings 0.045-0.060 m along the far gauges, a partial standing
+    wave from the end wall (validation/README.md).
+    """
+    return 0.5 * float(ramp_time) + float(periods_of_spread) * float(period)
+
+
 def _length_for(t_end, x_far, cg_fast, ramp_time, dx) -> float:
     """Shortest flume (multiple of dx) whose end-wall reflection reaches x_far after t_end."""
     return math.ceil((cg_fast * (t_end - 0.5 * ramp_time) + x_far) / 2.0 / dx) * dx
@@ -101,9 +118,11 @@ def _length_for(t_end, x_far, cg_fast, ramp_time, dx) -> float:
 
 def coupling_flume(record_file, periods, x_coupling: float, t_end: float, dx: float,
                    depth: float = 0.326, height: float = 0.1, ramp_time: float | None = None,
-                   energy_fraction: float = 0.999, extra_gauges=(), **kwargs):
+                   energy_fraction: float = 0.999, extra_gauges=(), margin_time: float = 0.0,
+                   **kwargs):
     """Flat flume driven by ``record_file`` at ``x_coupling``, just long enough that the
-    end-wall reflection of the fastest of ``periods`` reaches x_c after ``t_end``.
+    end-wall reflection of the fastest of ``periods`` reaches x_c after ``t_end`` +
+    ``margin_time`` (s; :func:`reflection_margin`).
 
     ``height`` and max(periods) size the bed behind the paddle (one stroke + 4 h); gauges at
     x_c and ``extra_gauges``. Returns the resolved scene.
@@ -111,7 +130,8 @@ def coupling_flume(record_file, periods, x_coupling: float, t_end: float, dx: fl
     period = float(max(periods))
     ramp = 2.0 * period if ramp_time is None else float(ramp_time)
     cg_fast = float(np.max(group_velocity(np.asarray(periods, float), depth)))
-    length = _length_for(t_end, max([x_coupling, *extra_gauges]), cg_fast, ramp, dx)
+    length = _length_for(t_end + margin_time, max([x_coupling, *extra_gauges]), cg_fast, ramp,
+                         dx)
     gauges = sorted({float(x_coupling), *map(float, extra_gauges)})
     return flat_flume(depth, height, period, dx, length=length, end_time=t_end,
                       gauge_x=gauges,
