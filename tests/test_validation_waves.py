@@ -76,6 +76,27 @@ def test_reflection_margin_lengthens_the_flume_by_the_reflected_fronts_lead(tmp_
     assert clean_window([T], D, 2.0, flume.walls[0].vertices[1][0], T)[2] >= 8.0 + 4.55
 
 
+def test_progressive_amplitude_at_recovers_the_wave_at_the_cluster_centre():
+    from sphflume.validation.waves import progressive_amplitude_at
+    from sphflume.waves.dispersion import wavenumber
+    k = float(wavenumber(T * 2 / 3, D))
+    x = 1.0 + np.array([-0.1, -0.05, 0.0, 0.05, 0.1])
+    amplitude = 0.025 * np.exp(-2.1j)
+    z = amplitude * np.exp(-1j * k * (x - 1.0))
+    assert progressive_amplitude_at(x, z, k, 1.0) == pytest.approx(amplitude, abs=1e-15)
+    # a wave fitted at another point: its phase moves by k times the distance
+    assert progressive_amplitude_at(x, z, k, 1.2) == pytest.approx(
+        amplitude * np.exp(-1j * k * 0.2), abs=1e-15)
+    # independent noise on each gauge: the fit's error is the mean of the five, 1/sqrt(5) of
+    # one gauge's (2,000 draws of 1 mm rms noise)
+    rng = np.random.default_rng(3)
+    noise = 1e-3 * (rng.standard_normal((2000, 5)) + 1j * rng.standard_normal((2000, 5)))
+    errors = [abs(progressive_amplitude_at(x, z + n, k, 1.0) - amplitude) for n in noise]
+    single = np.abs(noise[:, 2])
+    assert np.sqrt(np.mean(np.square(errors))) == pytest.approx(
+        np.sqrt(np.mean(single ** 2)) / np.sqrt(5), rel=0.05)
+
+
 def test_wavelength_band_takes_the_gauges_one_to_two_wavelengths_out():
     # the regular-wave check's band: 1-2 L from the paddle, L = 2.0232 m at T = 1.3 s, h = 0.326 m
     from sphflume.validation.waves import wavelength_band

@@ -2,10 +2,14 @@
 
 A synthetic record at x_c = 1.0 m (periods 1.3 s and 1.3*2/3 s, amplitudes 0.04 m and
 0.025 m, phases 0.7 and -2.1 rad; as a Boussinesq model or a gauge would give it) drives the
-piston through `paddle.wave.type: series` (sphflume.waves.coupling). The gauge at x_c is
-analysed over a window after both components have arrived and before the end-wall reflection
-comes back; each component's amplitude must be within 10 % and its phase within 15 degrees of
-the target (issue #8).
+piston through `paddle.wave.type: series` (sphflume.waves.coupling). Five gauges at x_c - 0.1
+... x_c + 0.1 m are analysed over a window of two common periods (``--window-periods``) after
+both components have arrived and before the end-wall reflection (with its dispersed front:
+``--margin-periods``) comes back; each component's amplitude and phase at x_c are fitted as
+one progressive wave over the five (validation.waves.progressive_amplitude_at: one gauge's
+surface reading carries particle-scale noise) and must be within 10 % and 15 degrees of the
+target (issue #8); the gauge at x_c alone is reported beside. ``--numerics cfl=0.2001`` makes
+a round-off twin, the run's own noise.
 
 With ``--calibrate`` a second pass follows, as a laboratory calibrates its wavemaker: the
 components the first run delivered at x_c are compared with the target and the record that
@@ -15,6 +19,7 @@ against the same target.
 
 Usage: python validation/coupling_bichromatic.py [--dx 0.025] [--threads N]
            [--amplitude-scale 1.0] [--calibrate] [--margin-periods 3]
+           [--window-periods 2] [--numerics KEY=VALUE ...] [--physics KEY=VALUE ...]
            [--out validation/out/coupling]
 Writes target.csv (the record), scene.yaml, forces.nc, components.csv, summary.json and
 coupling.png into --out (the calibrated pass: the same in --out/calibrated, its driving
@@ -33,14 +38,20 @@ import xarray as xr
 from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.validation.waves import (clean_window, coupling_flume, harmonic_amplitudes,
-                                       reflection_margin, run_flume)
+                                       key_values, progressive_amplitude_at, reflection_margin,
+                                       run_flume)
 from sphflume.waves.coupling import calibrate_components, decompose
+from sphflume.waves.dispersion import wavenumber
 
 DEPTH = 0.326
 PERIODS = np.array([1.3, 1.3 * 2.0 / 3.0])  # common period 2.6 s
 AMPLITUDES = np.array([0.04, 0.025])  # m, times --amplitude-scale
 PHASES = np.array([0.7, -2.1])
 X_COUPLING = 1.0
+COMMON_PERIOD = 2.6  # s, of the two components
+# gauges around x_c (m): each component's amplitude at x_c is fitted as one progressive wave
+# over them (validation.waves.progressive_amplitude_at); the gauge at x_c alone is reported too
+CLUSTER_OFFSETS = np.array([-0.1, -0.05, 0.0, 0.05, 0.1])
 AMPLITUDE_TOLERANCE = 0.10
 PHASE_TOLERANCE_DEG = 15.0
 
@@ -63,6 +74,12 @@ def main(argv=None) -> int:
                     help="turn the paddle's active absorption off (diagnostic)")
     ap.add_argument("--calibrate", action="store_true",
                     help="then correct the driving record per component and run again")
+    ap.add_argument("--window-periods", type=int, default=2,
+                    help="common periods (2.6 s) in the analysis window (1 before 2026-12-24)")
+    ap.add_argument("--numerics", nargs="*", default=[], metavar="KEY=VALUE",
+                    help="scene numerics fields, e.g. cfl=0.2001 for a round-off twin")
+    ap.add_argument("--physics", nargs="*", default=[], metavar="KEY=VALUE",
+                    help="scene physics fields, e.g. artificial_alpha=0 (diagnostic)")
     ap.add_argument("--margin-periods", type=float, default=3.0,
                     help="longest periods (beyond half the ramp) by which the end-wall "
                          "reflection comes back after the window (0: the front at c_g just at "
@@ -70,6 +87,10 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.margin_periods < 0:
         ap.error(f"--margin-periods must be >= 0, got {args.margin_periods:g}")
+    if args.window_periods < 1:
+        ap.error(f"--window-periods must be >= 1, got {args.window_periods}")
+    args.numerics = key_values(ap, "--numerics", args.numerics)
+    args.physics = key_values(ap, "--physics", args.physics)
     amplitudes = AMPLITUDES * args.amplitude_scale
     args.out.mkdir(parents=True, exist_ok=True)
     t_rec = np.arange(260) / 50.0  # two common periods (5.2 s) at 50 Hz
@@ -81,8 +102,7 @@ def main(argv=None) -> int:
     t0, t1 = first["window_s"]
     ds = xr.open_dataset(args.out / "forces.nc", decode_timedelta=False)
     wanted = decompose(t_rec, target(t_rec, amplitudes))
-    drive = calibrate_components(wanted, ds.time.values,
-                                 ds.gauge_elevation.sel(gauge="g0").values.astype(float),
+    drive = calibrate_components(wanted, ds.time.values, _gauge_at(ds, X_COUPLING),
                                  window=(t0, t1))
     ds.close()
     gain = drive.amplitude / wanted.amplitude
@@ -109,16 +129,27 @@ def write_record(path: Path, t, eta, title: str) -> Path:
     return path
 
 
+def _gauge_at(ds, x: float) -> np.ndarray:
+    """The elevation record (m) of the gauge at x (m) in a forces file."""
+    i = int(np.argmin(np.abs(ds.gauge_x.values - x)))
+    return ds.gauge_elevation.isel(gauge=i).values.astype(float)
+
+
 def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) -> dict:
-    """Run the flume driven by ``record``, judge the gauge at x_c against the target."""
+    """Run the flume driven by ``record``, judge the gauges around x_c against the target."""
     ramp = 2.0 * PERIODS.max()
-    t0, t1, _ = clean_window(PERIODS, DEPTH, X_COUPLING, 1.0, ramp, duration=2.6)
+    duration = args.window_periods * COMMON_PERIOD
+    x_far = X_COUPLING + CLUSTER_OFFSETS.max()
+    t0, t1, _ = clean_window(PERIODS, DEPTH, x_far, 1.0, ramp, duration=duration)
     margin = reflection_margin(ramp, PERIODS.max(), args.margin_periods)
     scene = coupling_flume(record.resolve(), PERIODS, X_COUPLING, t1, args.dx, depth=DEPTH,
                            height=2 * amplitudes.sum(), ramp_time=ramp, margin_time=margin,
-                           absorption=not args.no_absorption, warn=False)
+                           extra_gauges=(X_COUPLING + CLUSTER_OFFSETS).tolist(),
+                           absorption=not args.no_absorption, numerics=args.numerics or None,
+                           physics=args.physics or None,
+                           warn=False)
     length = scene.walls[0].vertices[1][0]
-    t_refl = clean_window(PERIODS, DEPTH, X_COUPLING, length, ramp, duration=2.6)[2]
+    t_refl = clean_window(PERIODS, DEPTH, x_far, length, ramp, duration=duration)[2]
     scene_path = write_scene(scene, out / "scene.yaml")
     print(f"flume {length:.3f} m, dx = {args.dx:g} m, window {t0:.3f}-{t1:.3f} s "
           f"(end-wall reflection back at x_c at {t_refl:.3f} s), ramp {ramp:g} s", flush=True)
@@ -127,9 +158,18 @@ def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) 
 
     ds = xr.open_dataset(result.forces_path, decode_timedelta=False)
     t = ds.time.values
-    eta = ds.gauge_elevation.sel(gauge="g0").values.astype(float)
+    eta = _gauge_at(ds, X_COUPLING)
     inside = (t >= t0) & (t < t1)
-    z = harmonic_amplitudes(t[inside], eta[inside], 1.0 / PERIODS)[0]
+    z_single = harmonic_amplitudes(t[inside], eta[inside], 1.0 / PERIODS)[0]
+    z_cluster = harmonic_amplitudes(t[inside], ds.gauge_elevation.values[:, inside], 1.0 / PERIODS)
+    x_gauges = ds.gauge_x.values.astype(float)
+    z = np.array([progressive_amplitude_at(x_gauges, z_cluster[:, i], wavenumber(T, DEPTH),
+                                           X_COUPLING) for i, T in enumerate(PERIODS)])
+    single_ratio = np.abs(z_single) / amplitudes
+    single_phase = np.degrees((np.angle(z_single) - PHASES + np.pi) % (2 * np.pi) - np.pi)
+    print("the gauge at x_c alone: amplitude ratios "
+          + ", ".join(f"{r:.3f}" for r in single_ratio) + "; phase errors "
+          + ", ".join(f"{e:+.1f}" for e in single_phase) + " deg", flush=True)
     ratio = np.abs(z) / amplitudes
     phase_error = np.degrees((np.angle(z) - PHASES + np.pi) % (2 * np.pi) - np.pi)
     ok = bool(np.all(np.abs(ratio - 1) <= AMPLITUDE_TOLERANCE)
@@ -161,6 +201,10 @@ def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) 
     summary = {"record": record.name, "dx_m": args.dx, "absorption": not args.no_absorption,
                "flume_length_m": length, "x_coupling_m": X_COUPLING,
                "window_s": [t0, t1], "reflection_back_s": t_refl, "margin_time_s": margin,
+               "gauge_x_m": x_gauges.tolist(), "numerics": args.numerics,
+               "physics": args.physics,
+               "single_gauge_amplitude_ratio": single_ratio.tolist(),
+               "single_gauge_phase_error_deg": single_phase.tolist(),
                "n_fluid": int(job.solver.n), "steps": result.steps, "wall_seconds": wall,
                "periods_s": PERIODS.tolist(), "amplitudes_m": amplitudes.tolist(),
                "amplitude_ratio": ratio.tolist(),

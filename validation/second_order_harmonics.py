@@ -13,7 +13,11 @@ fitted to Z_2(x) (least squares, both waves travelling +x), and that fit's modul
 whole beat, 2 |F| / |B| (``beat_modulation``). Acceptance: the modulation with order 2 is at
 most half that with order 1; judged on the measured max - min (the exit code) and on the
 fitted beat (``fitted_modulation_ratio``), which gauge scatter of +-1 mm and the harmonic's
-decay along the flume do not inflate.
+decay along the flume do not inflate, and on the modulation of |Z_2| / |Z_1|^2
+(``normalised_modulation_ratio``), from which the primary's decay is divided out. The flume
+is long enough that the end-wall reflection, dispersed front included, is back after the
+window (``--margin-periods``); the first harmonic's own modulation along the gauges is
+reported as the check that it is (0.06-0.07 with the margin, 0.29 without, 2026-12-24).
 
 Usage: python validation/second_order_harmonics.py [--dx 0.03] [--threads N]
                                                      [--margin-periods 3]
@@ -104,6 +108,9 @@ def main(argv=None) -> int:
             "modulation": m, "fitted_modulation": m_fit,
             # the primary's own swing along the gauges: a reflection in the window shows here
             "first_harmonic_modulation": modulation(np.abs(z[:, 0])),
+            # |Z2| / |Z1|^2: the bound harmonic follows the local primary squared (Stokes), so
+            # this ratio's swing is the free harmonic's beat less the primary's decay
+            "normalised_modulation": modulation(np.abs(z[:, 1]) / np.abs(z[:, 0]) ** 2),
             "bound_amplitude_m": abs(bound), "free_amplitude_m": abs(free),
             "first_harmonic_mean_m": float(np.abs(z[:, 0]).mean()),
             "second_harmonic_mean_m": float(np.abs(z[:, 1]).mean()),
@@ -119,7 +126,10 @@ def main(argv=None) -> int:
     theory, a2, free_theory = theory_first_order(GAUGES)
     fitted_ratio = (summary["runs"][2]["fitted_modulation"]
                     / summary["runs"][1]["fitted_modulation"])
+    normalised_ratio = (summary["runs"][2]["normalised_modulation"]
+                        / summary["runs"][1]["normalised_modulation"])
     summary.update(modulation_ratio=ratio, passed=bool(ratio <= 0.5),
+                   normalised_modulation_ratio=normalised_ratio,
                    fitted_modulation_ratio=fitted_ratio,
                    passed_fitted=bool(fitted_ratio <= 0.5),
                    theory={"bound_amplitude_m": a2, "free_amplitude_first_order_m": free_theory,
@@ -131,6 +141,8 @@ def main(argv=None) -> int:
           f"(order 2)")
     print(f"fitted beat modulation order 2 / order 1 = {fitted_ratio:.3f} "
           f"({'PASS' if fitted_ratio <= 0.5 else 'FAIL'}: <= 0.5)")
+    print(f"modulation of |Z2| / |Z1|^2, order 2 / order 1 = {normalised_ratio:.3f} "
+          f"({'PASS' if normalised_ratio <= 0.5 else 'FAIL'}: <= 0.5)")
     lines = ["x_m,Z1_order1_m,Z2_order1_m,Z1_order2_m,Z2_order2_m,Z2_theory_order1_m"]
     for i, x in enumerate(GAUGES):
         lines.append(f"{x:.3f},{abs(rows[1][i, 0]):.6g},{abs(rows[1][i, 1]):.6g},"
