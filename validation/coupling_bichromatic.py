@@ -19,10 +19,10 @@ against the same target.
 
 Usage: python validation/coupling_bichromatic.py [--dx 0.025] [--threads N]
            [--amplitude-scale 1.0] [--calibrate] [--margin-periods 3]
-           [--window-periods 2] [--numerics KEY=VALUE ...] [--physics KEY=VALUE ...]
+           [--window-periods 2] [--numerics KEY=VALUE ...] [--physics KEY=VALUE ...] [--profile]
            [--out validation/out/coupling]
 Writes target.csv (the record), scene.yaml, forces.nc, components.csv, summary.json and
-coupling.png into --out (the calibrated pass: the same in --out/calibrated, its driving
+coupling.png (with --profile also profile.csv) into --out (the calibrated pass: the same in --out/calibrated, its driving
 record as drive.csv), and prints the numbers.
 """
 from __future__ import annotations
@@ -78,6 +78,9 @@ def main(argv=None) -> int:
                     help="common periods (2.6 s) in the analysis window (1 before 2026-12-24)")
     ap.add_argument("--numerics", nargs="*", default=[], metavar="KEY=VALUE",
                     help="scene numerics fields, e.g. cfl=0.2001 for a round-off twin")
+    ap.add_argument("--profile", action="store_true",
+                    help="gauges every 0.1 m from 0.2 m to x_c + 0.2 m as well: each "
+                         "component's amplitude and phase along the flume (profile.csv)")
     ap.add_argument("--physics", nargs="*", default=[], metavar="KEY=VALUE",
                     help="scene physics fields, e.g. artificial_alpha=0 (diagnostic)")
     ap.add_argument("--margin-periods", type=float, default=3.0,
@@ -139,12 +142,15 @@ def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) 
     """Run the flume driven by ``record``, judge the gauges around x_c against the target."""
     ramp = 2.0 * PERIODS.max()
     duration = args.window_periods * COMMON_PERIOD
-    x_far = X_COUPLING + CLUSTER_OFFSETS.max()
+    cluster = X_COUPLING + CLUSTER_OFFSETS
+    profile = (np.round(np.arange(0.2, X_COUPLING + 0.2 + 1e-9, 0.1), 6) if args.profile
+               else np.array([]))
+    x_far = max(cluster.max(), profile.max(initial=0.0))
     t0, t1, _ = clean_window(PERIODS, DEPTH, x_far, 1.0, ramp, duration=duration)
     margin = reflection_margin(ramp, PERIODS.max(), args.margin_periods)
     scene = coupling_flume(record.resolve(), PERIODS, X_COUPLING, t1, args.dx, depth=DEPTH,
                            height=2 * amplitudes.sum(), ramp_time=ramp, margin_time=margin,
-                           extra_gauges=(X_COUPLING + CLUSTER_OFFSETS).tolist(),
+                           extra_gauges=sorted({*cluster.tolist(), *profile.tolist()}),
                            absorption=not args.no_absorption, numerics=args.numerics or None,
                            physics=args.physics or None,
                            warn=False)
@@ -161,10 +167,26 @@ def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) 
     eta = _gauge_at(ds, X_COUPLING)
     inside = (t >= t0) & (t < t1)
     z_single = harmonic_amplitudes(t[inside], eta[inside], 1.0 / PERIODS)[0]
-    z_cluster = harmonic_amplitudes(t[inside], ds.gauge_elevation.values[:, inside], 1.0 / PERIODS)
-    x_gauges = ds.gauge_x.values.astype(float)
-    z = np.array([progressive_amplitude_at(x_gauges, z_cluster[:, i], wavenumber(T, DEPTH),
-                                           X_COUPLING) for i, T in enumerate(PERIODS)])
+    z_all = harmonic_amplitudes(t[inside], ds.gauge_elevation.values[:, inside], 1.0 / PERIODS)
+    x_all = ds.gauge_x.values.astype(float)
+    near = np.abs(x_all - X_COUPLING) <= CLUSTER_OFFSETS.max() + 1e-9
+    x_gauges = x_all[near]
+    k = np.array([float(wavenumber(T, DEPTH)) for T in PERIODS])
+    z = np.array([progressive_amplitude_at(x_gauges, z_all[near, i], k[i], X_COUPLING)
+                  for i in range(len(PERIODS))])
+    if args.profile:
+        # each gauge against the target carried there as a linear progressive wave
+        lines = ["x_m," + ",".join(f"amplitude_ratio_T{T:.4f},phase_error_deg_T{T:.4f}"
+                                   for T in PERIODS)]
+        for x, zx in zip(x_all, z_all):
+            expected = amplitudes * np.exp(1j * (PHASES - k * (x - X_COUPLING)))
+            err = np.degrees(np.angle(zx / expected))
+            lines.append(f"{x:.3f}," + ",".join(f"{abs(a) / abs(b):.4f},{e:.2f}" for a, b, e
+                                                 in zip(zx, expected, err)))
+        (out / "profile.csv").write_text("\n".join(lines) + "\n")
+        print("profile along the flume (amplitude ratio per component):\n  " + "\n  ".join(
+            f"{x:.2f} m: " + ", ".join(f"{abs(a) / abs(b):.3f}" for a, b in zip(
+                zx, amplitudes)) for x, zx in zip(x_all, z_all)), flush=True)
     single_ratio = np.abs(z_single) / amplitudes
     single_phase = np.degrees((np.angle(z_single) - PHASES + np.pi) % (2 * np.pi) - np.pi)
     print("the gauge at x_c alone: amplitude ratios "
