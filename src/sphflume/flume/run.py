@@ -14,6 +14,7 @@ import sys
 import time as _time
 import weakref
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -272,6 +273,7 @@ class FlumeRun:
             arrays["run.snapshot_ids"] = self.snapshot_ids.copy()
         return arrays
 
+    @cached_property
     def scene_hash(self) -> str:
         """SHA-256 of the resolved scene without the fields a resumed run may change (name,
         description, run.end_time, run.checkpoint_interval): a checkpoint is resumed only by
@@ -290,7 +292,7 @@ class FlumeRun:
 
     def save_checkpoint(self):
         s = self.solver
-        meta = {"time": s.time, "step": s.step_count, "dt": s.dt, "scene_hash": self.scene_hash(),
+        meta = {"time": s.time, "step": s.step_count, "dt": s.dt, "scene_hash": self.scene_hash,
                 "escaped_total": s.escaped_total, "escaped_by_kind": dict(s.escaped_by_kind),
                 "stat_steps": s.stats.steps,
                 "verlet_restart": s.verlet_restart, "dt_previous": s.dt_previous,
@@ -306,17 +308,8 @@ class FlumeRun:
         """Continue from the newest valid checkpoint; False if there is none."""
         if not self.checkpoint_dir.is_dir():
             return False
-        import warnings
-
-        with warnings.catch_warnings(record=True) as skipped:  # the candidates it skips, why
-            warnings.simplefilter("always")
-            found = load_latest_checkpoint(self.checkpoint_dir, physics_hash=physics_hash(),
-                                           scene_hash=self.scene_hash())
-        for w in skipped:
-            if self.log:
-                self.log(str(w.message))
-            else:
-                warnings.warn(str(w.message), w.category, stacklevel=2)
+        found = load_latest_checkpoint(self.checkpoint_dir, physics_hash=physics_hash(),
+                                       scene_hash=self.scene_hash, skipped=self.log or None)
         if found is None:
             if self.log:
                 self.log(f"no checkpoint of this scene and code in {self.checkpoint_dir}: "

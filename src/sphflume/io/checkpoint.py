@@ -179,11 +179,16 @@ def latest_checkpoint(directory: str | os.PathLike, name: str = "checkpoint.npz"
 
 
 def load_latest_checkpoint(directory: str | os.PathLike, name: str = "checkpoint.npz", *,
-                           physics_hash: str | None = None, scene_hash: str | None = None
-                           ) -> tuple[Path, dict[str, np.ndarray], dict] | None:
-    """Like :func:`latest_checkpoint`, but returns ``(path, arrays, meta)`` (one read)."""
+                           physics_hash: str | None = None, scene_hash: str | None = None,
+                           skipped=None) -> tuple[Path, dict[str, np.ndarray], dict] | None:
+    """Like :func:`latest_checkpoint`, but returns ``(path, arrays, meta)`` (one read).
+
+    ``skipped``: called with the message for each candidate skipped (default: a warning)."""
     import warnings
 
+    if skipped is None:
+        def skipped(message):
+            warnings.warn(message, RuntimeWarning, stacklevel=3)
     current = Path(directory) / name
     best = None
     for candidate in (current, previous_path(current)):
@@ -193,7 +198,7 @@ def load_latest_checkpoint(directory: str | os.PathLike, name: str = "checkpoint
             arrays, meta = load_checkpoint(candidate, physics_hash=physics_hash,
                                            scene_hash=scene_hash)
         except CheckpointError as exc:
-            warnings.warn(f"skipping checkpoint: {exc}", RuntimeWarning, stacklevel=2)
+            skipped(f"skipping checkpoint: {exc}")
             continue
         key = (meta["time"], meta["step"])
         if best is None or key > best[0]:
