@@ -132,6 +132,11 @@ def write_record(path: Path, t, eta, title: str) -> Path:
     return path
 
 
+def _phase_error_deg(z) -> np.ndarray:
+    """Phase of the complex amplitudes ``z`` at x_c minus the target's, wrapped to +-180 deg."""
+    return np.degrees((np.angle(z) - PHASES + np.pi) % (2 * np.pi) - np.pi)
+
+
 def _gauge_at(ds, x: float) -> np.ndarray:
     """The elevation record (m) of the gauge at x (m) in a forces file."""
     i = int(np.argmin(np.abs(ds.gauge_x.values - x)))
@@ -166,9 +171,9 @@ def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) 
     t = ds.time.values
     eta = _gauge_at(ds, X_COUPLING)
     inside = (t >= t0) & (t < t1)
-    z_single = harmonic_amplitudes(t[inside], eta[inside], 1.0 / PERIODS)[0]
     z_all = harmonic_amplitudes(t[inside], ds.gauge_elevation.values[:, inside], 1.0 / PERIODS)
     x_all = ds.gauge_x.values.astype(float)
+    z_single = z_all[int(np.argmin(np.abs(x_all - X_COUPLING)))]
     near = np.abs(x_all - X_COUPLING) <= CLUSTER_OFFSETS.max() + 1e-9
     x_gauges = x_all[near]
     k = np.array([float(wavenumber(T, DEPTH)) for T in PERIODS])
@@ -188,12 +193,12 @@ def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) 
             f"{x:.2f} m: " + ", ".join(f"{abs(a) / abs(b):.3f}" for a, b in zip(
                 zx, amplitudes)) for x, zx in zip(x_all, z_all)), flush=True)
     single_ratio = np.abs(z_single) / amplitudes
-    single_phase = np.degrees((np.angle(z_single) - PHASES + np.pi) % (2 * np.pi) - np.pi)
+    single_phase = _phase_error_deg(z_single)
     print("the gauge at x_c alone: amplitude ratios "
           + ", ".join(f"{r:.3f}" for r in single_ratio) + "; phase errors "
           + ", ".join(f"{e:+.1f}" for e in single_phase) + " deg", flush=True)
     ratio = np.abs(z) / amplitudes
-    phase_error = np.degrees((np.angle(z) - PHASES + np.pi) % (2 * np.pi) - np.pi)
+    phase_error = _phase_error_deg(z)
     ok = bool(np.all(np.abs(ratio - 1) <= AMPLITUDE_TOLERANCE)
               and np.all(np.abs(phase_error) <= PHASE_TOLERANCE_DEG))
     rms = float(np.sqrt(np.mean((eta[inside] - eta[inside].mean()

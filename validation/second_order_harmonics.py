@@ -104,10 +104,11 @@ def main(argv=None) -> int:
         m = modulation(np.abs(z[:, 1]))
         m_fit = beat_modulation(bound, free)
         rows[order] = z
+        m_first = modulation(np.abs(z[:, 0]))
         summary["runs"][order] = {
             "modulation": m, "fitted_modulation": m_fit,
             # the primary's own swing along the gauges: a reflection in the window shows here
-            "first_harmonic_modulation": modulation(np.abs(z[:, 0])),
+            "first_harmonic_modulation": m_first,
             # |Z2| / |Z1|^2: the bound harmonic follows the local primary squared (Stokes), so
             # this ratio's swing is the free harmonic's beat less the primary's decay
             "normalised_modulation": modulation(np.abs(z[:, 1]) / np.abs(z[:, 0]) ** 2),
@@ -117,7 +118,7 @@ def main(argv=None) -> int:
             "wall_seconds": wall, "steps": result.steps,
             "flume_length_m": scene.walls[0].vertices[1][0]}
         print(f"order {order}: |Z1| mean {np.abs(z[:, 0]).mean() * 1e3:.2f} mm (modulation "
-              f"{modulation(np.abs(z[:, 0])):.3f}), |Z2| "
+              f"{m_first:.3f}), |Z2| "
               f"{np.abs(z[:, 1]).min() * 1e3:.2f}-{np.abs(z[:, 1]).max() * 1e3:.2f} mm, "
               f"modulation {m:.3f}; fit: bound {abs(bound) * 1e3:.2f} mm, free "
               f"{abs(free) * 1e3:.2f} mm, beat modulation {m_fit:.3f}; wall {wall:.0f} s",
