@@ -8,7 +8,7 @@ import xarray as xr
 from sphflume.waves import linear
 from sphflume.waves.coupling import (calibrate_components, decompose, paddle_phase, periodogram,
                                      piston_displacement_amplitude, read_elevation_series,
-                                     significant_components, uniform_series)
+                                     section_amplitudes, significant_components, uniform_series)
 from sphflume.waves.dispersion import wavenumber
 from sphflume.waves.paddle import PistonPaddle
 
@@ -201,6 +201,91 @@ def test_calibration_divides_out_what_the_flume_does_to_each_component():
     with pytest.raises(ValueError, match="same frequencies"):
         calibrate_components(wanted, t, flume(wanted, t),
                              target=decompose(t_rec, np.cos(2 * np.pi * t_rec)))
+
+
+def progressive_records(t, x, z_at_section, x_section):
+    """Records eta(x_j, t) of waves travelling +x with complex amplitudes z_at_section at
+    x_section (the bichromatic PERIODS, linear dispersion in D)."""
+    k = np.array([wavenumber(T, D) for T in PERIODS])
+    z = np.asarray(z_at_section)[None, :] * np.exp(-1j * np.outer(np.asarray(x) - x_section, k))
+    return np.real(z @ np.exp(2j * np.pi * np.outer(1.0 / PERIODS, t)))
+
+
+def test_section_amplitudes_carries_a_gauge_cluster_to_the_section():
+    t = np.arange(0.0, 5.2, 0.01)  # two common periods
+    z0 = AMPLITUDES * np.exp(1j * PHASES)
+    x = 1.0 + np.array([-0.1, -0.05, 0.0, 0.05, 0.1])
+    eta = progressive_records(t, x, z0, 1.0)
+    z = section_amplitudes(t, eta, 1.0 / PERIODS, gauge_x=x, x_section=1.0, depth=D)
+    assert np.allclose(z, z0, rtol=1e-9, atol=1e-12)
+    # the same cluster read at another section: each component's phase moves by -k dx
+    k = np.array([wavenumber(T, D) for T in PERIODS])
+    z_far = section_amplitudes(t, eta, 1.0 / PERIODS, gauge_x=x, x_section=1.2, depth=D)
+    assert np.allclose(z_far, z0 * np.exp(-0.2j * k), rtol=1e-9, atol=1e-12)
+    # one gauge with no position: its own amplitudes; a window selects the samples
+    z_one = section_amplitudes(t, eta[2], 1.0 / PERIODS, window=(0.0, 2.6))
+    assert np.allclose(z_one, z0, rtol=1e-9, atol=1e-12)
+    # independent noise on five gauges: the cluster's error is below one gauge's on average
+    rng = np.random.default_rng(3)
+    err_one, err_cluster = [], []
+    for _ in range(40):
+        noisy = eta + rng.normal(0.0, 0.004, eta.shape)
+        err_one.append(np.abs(section_amplitudes(t, noisy[2], 1.0 / PERIODS) - z0))
+        err_cluster.append(np.abs(section_amplitudes(t, noisy, 1.0 / PERIODS, gauge_x=x,
+                                                     x_section=1.0, depth=D) - z0))
+    ratio = np.sqrt(np.mean(np.square(err_cluster)) / np.mean(np.square(err_one)))
+    assert 0.3 < ratio < 0.6  # sqrt(1/5) = 0.45 for independent noise
+    with pytest.raises(ValueError, match="gauge positions"):
+        section_amplitudes(t, eta, 1.0 / PERIODS)
+    with pytest.raises(ValueError, match="section x_section and the depth"):
+        section_amplitudes(t, eta, 1.0 / PERIODS, gauge_x=x)
+    with pytest.raises(ValueError, match="4 gauge positions for 5 records"):
+        section_amplitudes(t, eta, 1.0 / PERIODS, gauge_x=x[:4], x_section=1.0, depth=D)
+
+
+def test_scene_calibrate_command_fits_a_gauge_cluster(tmp_path, capsys):
+    from sphflume.cli import main
+    from sphflume.scene import load_scene, write_scene
+    from sphflume.validation.waves import coupling_flume
+
+    record = tmp_path / "target.csv"
+    t_rec = np.arange(260) / 50.0
+    record.write_text("time,elevation\n" + "".join(
+        f"{a!r},{b!r}\n" for a, b in zip(t_rec.tolist(), bichromatic(t_rec).tolist())))
+    cluster = [0.9, 0.95, 1.05, 1.1]
+    scene = coupling_flume(record, PERIODS, 1.0, 7.0, 0.05, depth=D, extra_gauges=cluster,
+                           warn=False)
+    scene_path = write_scene(scene, tmp_path / "scene.yaml")
+    names = [g.name for g in scene.gauges]
+    xs = np.array([g.x for g in scene.gauges])
+    assert np.allclose(xs, [0.9, 0.95, 1.0, 1.05, 1.1])
+    # the "run": each component damped and delayed at x_c, travelling +x through the cluster
+    response = np.array([0.8 * np.exp(-0.2j), 0.6 * np.exp(0.1j)])
+    c = scene.paddle.wave.components
+    z = np.array(c.amplitude) * np.exp(1j * np.array(c.phase))
+    t = np.arange(0.0, 7.0, 0.001)
+    eta = progressive_records(t, xs, z * response, 1.0)
+    forces = tmp_path / "forces.nc"
+    xr.Dataset({"gauge_elevation": (("gauge", "time"), eta)},
+               coords={"time": t, "gauge": names}).to_netcdf(forces)
+    out = tmp_path / "calibrated.yaml"
+    argv = ["scene", "calibrate", str(scene_path), str(forces), "--gauge", *names,
+            "--window", "4", "6.6", "-o", str(out)]
+    assert main(argv) == 0
+    assert "5 gauge(s) at x = 0.9-1.1 m" in capsys.readouterr().out
+    new = load_scene(out, warn=False).paddle.wave.components
+    z_new = np.array(new.amplitude) * np.exp(1j * np.array(new.phase))
+    assert np.allclose(z_new, z / response, rtol=1e-9, atol=1e-12)
+    # one gauge off the section (1.1 m): its phase is carried back to x_c, same drive
+    one = ["scene", "calibrate", str(scene_path), str(forces), "--gauge", names[-1],
+           "--window", "4", "6.6", "-o", str(tmp_path / "one.yaml")]
+    assert main(one) == 0
+    new = load_scene(tmp_path / "one.yaml", warn=False).paddle.wave.components
+    assert np.allclose(np.array(new.amplitude) * np.exp(1j * np.array(new.phase)), z / response,
+                       rtol=1e-9, atol=1e-12)
+    capsys.readouterr()
+    assert main(argv[:4] + ["--gauge", names[0], names[0]] + argv[9:]) == 2
+    assert "named twice" in capsys.readouterr().err
 
 
 def test_scene_calibrate_command_writes_the_corrected_components(tmp_path, capsys):

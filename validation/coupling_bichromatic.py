@@ -14,7 +14,8 @@ a round-off twin, the run's own noise.
 With ``--calibrate`` a second pass follows, as a laboratory calibrates its wavemaker: the
 components the first run delivered at x_c are compared with the target and the record that
 drives the paddle is corrected per component (``sphflume.waves.coupling.calibrate_components``:
-Z_next = Z_target^2 / Z_measured), then the flume is run again from the start and judged
+Z_next = Z_target^2 / Z_measured, Z_measured from the same five gauges as the judgement; one
+gauge at x_c before 2026-12-25), then the flume is run again from the start and judged
 against the same target.
 
 Usage: python validation/coupling_bichromatic.py [--dx 0.025] [--threads N]
@@ -105,8 +106,13 @@ def main(argv=None) -> int:
     t0, t1 = first["window_s"]
     ds = xr.open_dataset(args.out / "forces.nc", decode_timedelta=False)
     wanted = decompose(t_rec, target(t_rec, amplitudes))
-    drive = calibrate_components(wanted, ds.time.values, _gauge_at(ds, X_COUPLING),
-                                 window=(t0, t1))
+    # the same five gauges as the judgement, carried to x_c as one progressive wave
+    x_all = ds.gauge_x.values.astype(float)
+    near = np.abs(x_all - X_COUPLING) <= CLUSTER_OFFSETS.max() + 1e-9
+    drive = calibrate_components(wanted, ds.time.values,
+                                 ds.gauge_elevation.values[near].astype(float),
+                                 window=(t0, t1), gauge_x=x_all[near], x_section=X_COUPLING,
+                                 depth=DEPTH)
     ds.close()
     gain = drive.amplitude / wanted.amplitude
     shift = np.degrees((drive.phase - wanted.phase + np.pi) % (2 * np.pi) - np.pi)

@@ -68,7 +68,10 @@ def register(sub) -> None:
         "paddle.wave.components; run it from the start.")
     k.add_argument("scene", help="the scene YAML that was run")
     k.add_argument("forces", help="its forces.nc")
-    k.add_argument("--gauge", required=True, help="name of the gauge at the coupling section")
+    k.add_argument("--gauge", required=True, nargs="+", metavar="NAME",
+                   help="the gauge at the coupling section, or several around it (fitted as "
+                   "one progressive wave at x_coupling: averages the surface reading's "
+                   "particle-scale noise)")
     k.add_argument("--window", type=float, nargs=2, required=True, metavar=("T0", "T1"),
                    help="analysis window, s: after every component has reached the gauge, "
                    "before reflections come back")
@@ -200,22 +203,40 @@ def _calibrate(args) -> int:
         return input_error(prog, f"{args.target}: paddle.wave.components.frequency differs "
                                  f"from {args.scene}'s (the target must have the driven "
                                  f"frequencies)")
-    gauges = [g.name for g in scene.gauges]
-    if args.gauge not in gauges:
-        return input_error(prog, f"--gauge: {args.gauge!r} is not a gauge of {args.scene} "
-                                 f"(has: {', '.join(gauges) or 'none'})")
+    gauge_x = {g.name: g.x for g in scene.gauges}
+    for name in args.gauge:
+        if name not in gauge_x:
+            return input_error(prog, f"--gauge: {name!r} is not a gauge of {args.scene} "
+                                     f"(has: {', '.join(gauge_x) or 'none'})")
+    if len(set(args.gauge)) != len(args.gauge):
+        return input_error(prog, f"--gauge: a gauge is named twice ({' '.join(args.gauge)})")
     t0, t1 = args.window
     if not t1 > t0:
         return input_error(prog, f"--window: end {t1:g} s is not after start {t0:g} s")
+    x_section = scene.paddle.wave.x_coupling
     try:
-        time, eta = read_elevation_series(args.forces, "gauge_elevation", args.gauge)
+        records = []
+        for name in args.gauge:
+            time, eta = read_elevation_series(args.forces, "gauge_elevation", name)
+            if records and not np.array_equal(time, records[0][0]):
+                raise ValueError(f"gauge {name!r} has another time axis than {args.gauge[0]!r}")
+            records.append((time, eta))
+        time = records[0][0]
         step = float(np.median(np.diff(time))) if time.size > 1 else 0.0
         if time.size and (t0 < time[0] or t1 > time[-1] + 1.5 * step):
             raise ValueError(f"--window {t0:g}-{t1:g} s is outside the record "
                              f"({time[0]:g}-{time[-1]:g} s)")
-        new = calibrate_components(driven, time, eta, target=target, window=(t0, t1))
+        # the gauges' amplitudes carried to x_coupling as one progressive wave (one gauge
+        # there: its own amplitudes)
+        new = calibrate_components(driven, time, np.array([eta for _, eta in records]),
+                                   target=target, window=(t0, t1),
+                                   gauge_x=[gauge_x[name] for name in args.gauge],
+                                   x_section=x_section, depth=scene.paddle_depth())
     except (OSError, ValueError) as exc:
         return input_error(prog, f"{args.forces}: {exc}")
+    xs = [gauge_x[name] for name in args.gauge]
+    print(f"{prog}: {len(xs)} gauge(s) at x = {min(xs):g}-{max(xs):g} m, coupling section "
+          f"x_c = {x_section:g} m, window {t0:g}-{t1:g} s")
     wave = dataclasses.replace(scene.paddle.wave, components=new)
     calibrated = dataclasses.replace(scene, paddle=dataclasses.replace(scene.paddle, wave=wave))
     for k in np.argsort(target.amplitude)[::-1][:5]:

@@ -7,8 +7,8 @@
 - :func:`harmonic_amplitudes` (from :mod:`sphflume.waves.coupling`): complex amplitudes of
   given frequencies in gauge records.
 - :func:`beat_modulation`: the modulation of that two-wave fit over a whole beat.
-- :func:`progressive_amplitude_at`: one progressive wave's amplitude at a point from a gauge
-  cluster around it.
+- :func:`progressive_amplitude_at` (from :mod:`sphflume.waves.coupling`): one progressive
+  wave's amplitude at a point from a gauge cluster around it.
 - :func:`bound_and_free`: split the second harmonic along the flume into the part bound to
   the primary wave (wavenumber 2k) and the free part (wavenumber k_2 of 2 omega).
 - :func:`wavelength_band`: the gauges 1-2 wavelengths from the paddle (issue #4's band).
@@ -29,7 +29,7 @@ import numpy as np
 import yaml
 
 from sphflume.scene.breakwater import flat_flume
-from sphflume.waves.coupling import harmonic_amplitudes
+from sphflume.waves.coupling import harmonic_amplitudes, progressive_amplitude_at
 from sphflume.waves.dispersion import wavenumber
 from sphflume.waves.linear import group_velocity
 from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS
@@ -47,20 +47,6 @@ def bound_and_free(x, z2, k_bound: float, k_free: float) -> tuple[complex, compl
     design = np.column_stack([np.exp(-1j * k_bound * x), np.exp(-1j * k_free * x)])
     (bound, free), *_ = np.linalg.lstsq(design, np.asarray(z2, dtype=complex), rcond=None)
     return complex(bound), complex(free)
-
-
-def progressive_amplitude_at(x, z, wavenumber_m: float, x0: float) -> complex:
-    """Complex amplitude at ``x0`` (m) of one wave travelling +x fitted to the complex
-    amplitudes ``z`` of one frequency at gauges ``x`` (m): the least-squares A of
-    z_j = A exp(-i k (x_j - x0)), i.e. the mean of z_j exp(i k (x_j - x0)).
-
-    A cluster of gauges around x0 averages the particle-scale noise of single surface readings
-    (at dx = 0.025 m a coupling run and its round-off twin read the first harmonic of one
-    gauge 5-11 % apart: validation/README.md) where one gauge would give that noise whole.
-    """
-    x = np.asarray(x, dtype=float)
-    z = np.asarray(z, dtype=complex)
-    return complex(np.mean(z * np.exp(1j * float(wavenumber_m) * (x - float(x0)))))
 
 
 def beat_modulation(bound, free) -> float:

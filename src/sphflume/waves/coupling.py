@@ -53,8 +53,8 @@ from sphflume.waves.linear import piston_transfer_kh
 __all__ = [
     "Decomposition", "read_elevation_series", "uniform_series", "periodogram",
     "significant_components", "decompose", "paddle_phase", "piston_displacement_amplitude",
-    "harmonic_amplitudes", "calibrated_drive", "same_frequencies", "calibrate_components",
-    "DEFAULT_ENERGY_FRACTION",
+    "harmonic_amplitudes", "progressive_amplitude_at", "section_amplitudes", "calibrated_drive",
+    "same_frequencies", "calibrate_components", "DEFAULT_ENERGY_FRACTION",
 ]
 
 #: default share of the band's energy kept by :func:`significant_components`
@@ -255,18 +255,71 @@ def harmonic_amplitudes(t, eta, frequencies) -> np.ndarray:
     return (coef[1::2] - 1j * coef[2::2]).T
 
 
+def progressive_amplitude_at(x, z, wavenumber_m: float, x0: float) -> complex:
+    """Complex amplitude at ``x0`` (m) of one wave travelling +x fitted to the complex
+    amplitudes ``z`` of one frequency at gauges ``x`` (m): the least-squares A of
+    z_j = A exp(-i k (x_j - x0)), i.e. the mean of z_j exp(i k (x_j - x0)).
+
+    A cluster of gauges around x0 averages the particle-scale noise of single surface readings
+    (at dx = 0.025 m a coupling run and its round-off twin read the first harmonic of one
+    gauge 5-11 % apart: validation/README.md) where one gauge would give that noise whole.
+    """
+    x = np.asarray(x, dtype=float)
+    z = np.asarray(z, dtype=complex)
+    return complex(np.mean(z * np.exp(1j * float(wavenumber_m) * (x - float(x0)))))
+
+
+def section_amplitudes(time, measured, frequency, gauge_x=None, x_section: float | None = None,
+                       depth: float | None = None, window: tuple[float, float] | None = None,
+                       g: float = 9.81) -> np.ndarray:
+    """Complex amplitudes (n_freq,) (m) of ``frequency`` (Hz) at the coupling section.
+
+    ``measured`` is one gauge record (n_t,) at the section, or the records (n_gauges, n_t) of
+    gauges at ``gauge_x`` (m) around ``x_section`` (m): each gauge's amplitudes are fitted over
+    ``window`` (s) (:func:`harmonic_amplitudes`), and each frequency's amplitude at the section
+    is the one progressive wave that fits them (:func:`progressive_amplitude_at`, wavenumber of
+    linear dispersion in ``depth`` (m)). A record without ``gauge_x`` is read as at the
+    section.
+    """
+    time = np.asarray(time, dtype=float)
+    measured = np.atleast_2d(np.asarray(measured, dtype=float))
+    frequency = np.asarray(frequency, dtype=float).ravel()
+    if measured.shape[1] != time.size:
+        raise ValueError(f"records have {measured.shape[1]} samples, time has {time.size}")
+    if window is not None:
+        inside = (time >= window[0]) & (time < window[1])
+        time, measured = time[inside], measured[:, inside]
+    if time.size < 2 * frequency.size + 1:
+        raise ValueError(f"{time.size} samples in the window cannot fit {frequency.size} "
+                         f"components (need at least {2 * frequency.size + 1})")
+    z_gauges = harmonic_amplitudes(time, measured, frequency)
+    if gauge_x is None:
+        if measured.shape[0] != 1:
+            raise ValueError(f"{measured.shape[0]} records need their gauge positions gauge_x")
+        return z_gauges[0]
+    gauge_x = np.asarray(gauge_x, dtype=float).ravel()
+    if gauge_x.size != measured.shape[0]:
+        raise ValueError(f"{gauge_x.size} gauge positions for {measured.shape[0]} records")
+    if x_section is None or depth is None:
+        raise ValueError("gauge positions need the section x_section and the depth")
+    k = np.atleast_1d(wavenumber(1.0 / frequency, depth, g))
+    return np.array([progressive_amplitude_at(gauge_x, z_gauges[:, i], k[i], x_section)
+                     for i in range(frequency.size)])
+
+
 def calibrated_drive(frequency, driven, target, time, measured,
-                     window: tuple[float, float] | None = None) -> np.ndarray:
+                     window: tuple[float, float] | None = None, gauge_x=None,
+                     x_section: float | None = None, depth: float | None = None) -> np.ndarray:
     """Complex drive amplitudes Z_d Z_t / Z_m (m) that make the flume give ``target`` at x_c.
 
     A calibration pass, as a laboratory calibrates its wavemaker: a run driven by the complex
     component amplitudes ``driven`` (Z_d = a exp(i phase), at ``frequency`` Hz) gave at the
-    coupling section the amplitudes Z_m, the least-squares fit of the gauge record
-    ``measured`` at ``time`` over ``window`` (s) at those frequencies
-    (:func:`harmonic_amplitudes`), where ``target`` (Z_t) was asked for. Treating the flume as
-    linear per component, the next run is driven by Z_d Z_t / Z_m: what the flume does to each
-    component between the paddle and x_c (numerical damping, a phase lag, the transfer
-    function's error) is divided out.
+    coupling section the amplitudes Z_m, fitted in the gauge record ``measured`` at ``time``
+    over ``window`` (s) at those frequencies, or in several gauges' records at ``gauge_x``
+    around the section ``x_section`` as one progressive wave (:func:`section_amplitudes`),
+    where ``target`` (Z_t) was asked for. Treating the flume as linear per component, the next
+    run is driven by Z_d Z_t / Z_m: what the flume does to each component between the paddle
+    and x_c (numerical damping, a phase lag, the transfer function's error) is divided out.
     """
     frequency = np.asarray(frequency, dtype=float)
     driven = np.asarray(driven, dtype=complex)
@@ -274,15 +327,8 @@ def calibrated_drive(frequency, driven, target, time, measured,
     if not frequency.shape == driven.shape == target.shape:
         raise ValueError(f"frequency, driven and target amplitudes must have the same shape, "
                          f"got {frequency.shape}, {driven.shape} and {target.shape}")
-    time = np.asarray(time, dtype=float)
-    measured = np.asarray(measured, dtype=float)
-    if window is not None:
-        inside = (time >= window[0]) & (time < window[1])
-        time, measured = time[inside], measured[inside]
-    if time.size < 2 * frequency.size + 1:
-        raise ValueError(f"{time.size} samples in the window cannot fit {frequency.size} "
-                         f"components (need at least {2 * frequency.size + 1})")
-    z_measured = harmonic_amplitudes(time, measured, frequency)[0]
+    z_measured = section_amplitudes(time, measured, frequency, gauge_x=gauge_x,
+                                    x_section=x_section, depth=depth, window=window)
     weakest = np.abs(z_measured) / np.maximum(np.abs(driven), 1e-300)
     if np.any(weakest < 1e-3):
         k = int(np.argmin(weakest))
@@ -300,11 +346,13 @@ def same_frequencies(a, b) -> bool:
 
 
 def calibrate_components(driven, time, measured, target=None,
-                         window: tuple[float, float] | None = None):
+                         window: tuple[float, float] | None = None, gauge_x=None,
+                         x_section: float | None = None, depth: float | None = None):
     """``driven`` with the amplitudes and phases of :func:`calibrated_drive` (a calibration
     pass): the components that make the flume reproduce ``target`` (default ``driven``, i.e.
     after the first run) at x_c, from the gauge record ``measured`` of a run driven by
-    ``driven``. Components are a :class:`Decomposition` or a scene's ``WaveComponents``
+    ``driven`` (or the records of gauges at ``gauge_x`` around ``x_section``: see
+    :func:`section_amplitudes`). Components are a :class:`Decomposition` or a scene's ``WaveComponents``
     (anything with ``frequency``, ``amplitude``, ``phase``); the result has ``driven``'s type
     (tuples of floats where it had tuples). The target's frequencies must be the driven ones."""
     target = driven if target is None else target
@@ -314,7 +362,8 @@ def calibrate_components(driven, time, measured, target=None,
         1j * np.asarray(driven.phase, dtype=float))
     z_target = np.asarray(target.amplitude, dtype=float) * np.exp(
         1j * np.asarray(target.phase, dtype=float))
-    z_next = calibrated_drive(driven.frequency, z_driven, z_target, time, measured, window)
+    z_next = calibrated_drive(driven.frequency, z_driven, z_target, time, measured, window,
+                              gauge_x=gauge_x, x_section=x_section, depth=depth)
     amplitude, phase = np.abs(z_next), np.angle(z_next)
     if isinstance(driven.amplitude, tuple):
         amplitude, phase = tuple(map(float, amplitude)), tuple(map(float, phase))
