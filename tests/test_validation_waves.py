@@ -131,3 +131,16 @@ def test_beat_modulation_of_the_fit_resists_gauge_scatter():
     b, f = bound_and_free(x, z2, k_b, k_f)
     assert modulation(np.abs(z2)) > 2.0 * beat_modulation(bound, free)
     assert abs(beat_modulation(b, f) - beat_modulation(bound, free)) < 0.08
+
+
+def test_margin_argument_refuses_a_negative_margin(capsys):
+    import argparse
+
+    from sphflume.validation.waves import add_margin_argument
+    ap = argparse.ArgumentParser()
+    add_margin_argument(ap)
+    assert ap.parse_args([]).margin_periods == 3.0
+    assert ap.parse_args(["--margin-periods", "0"]).margin_periods == 0.0
+    with pytest.raises(SystemExit):
+        ap.parse_args(["--margin-periods", "-1"])
+    assert "--margin-periods" in capsys.readouterr().err

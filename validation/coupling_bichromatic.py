@@ -38,7 +38,7 @@ import xarray as xr
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import (clean_window, coupling_flume, harmonic_amplitudes,
+from sphflume.validation.waves import (add_margin_argument, clean_window, coupling_flume, harmonic_amplitudes,
                                        key_values, progressive_amplitude_at, reflection_margin,
                                        run_flume)
 from sphflume.waves.coupling import calibrate_components, decompose
@@ -84,13 +84,8 @@ def main(argv=None) -> int:
                          "component's amplitude and phase along the flume (profile.csv)")
     ap.add_argument("--physics", nargs="*", default=[], metavar="KEY=VALUE",
                     help="scene physics fields, e.g. artificial_alpha=0 (diagnostic)")
-    ap.add_argument("--margin-periods", type=float, default=3.0,
-                    help="longest periods (beyond half the ramp) by which the end-wall "
-                         "reflection comes back after the window (0: the front at c_g just at "
-                         "the window's end, as before 2026-12-24)")
+    add_margin_argument(ap)
     args = ap.parse_args(argv)
-    if args.margin_periods < 0:
-        ap.error(f"--margin-periods must be >= 0, got {args.margin_periods:g}")
     if args.window_periods < 1:
         ap.error(f"--window-periods must be >= 1, got {args.window_periods}")
     args.numerics = key_values(ap, "--numerics", args.numerics)

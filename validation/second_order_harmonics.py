@@ -37,9 +37,9 @@ import xarray as xr
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import (beat_modulation, bound_and_free, clean_window,
-                                       harmonic_amplitudes, harmonic_flume, modulation,
-                                       reflection_margin, run_flume,
+from sphflume.validation.waves import (add_margin_argument, beat_modulation, bound_and_free,
+                                       clean_window, harmonic_amplitudes, harmonic_flume,
+                                       modulation, reflection_margin, run_flume,
                                        second_harmonic_wavenumbers)
 from sphflume.waves.linear import group_velocity, piston_transfer_kh
 from sphflume.waves.second_order import (madsen_second_order_amplitude,
@@ -75,13 +75,8 @@ def main(argv=None) -> int:
     ap.add_argument("--dx", type=float, default=0.03)
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/second_order"))
-    ap.add_argument("--margin-periods", type=float, default=3.0,
-                    help="periods (beyond half the ramp) by which the flume's end-wall "
-                         "reflection comes back after the window (0: the front at c_g just "
-                         "at the window's end, as before 2026-12-24)")
+    add_margin_argument(ap)
     args = ap.parse_args(argv)
-    if args.margin_periods < 0:
-        ap.error(f"--margin-periods must be >= 0, got {args.margin_periods:g}")
     margin = reflection_margin(RAMP, PERIOD, args.margin_periods)
     out = args.out
     out.mkdir(parents=True, exist_ok=True)

@@ -21,6 +21,7 @@ Z = a exp(i phi); along a flume, a wave travelling +x has Z(x) = A exp(-i k x).
 """
 from __future__ import annotations
 
+import argparse
 import math
 import sys
 import time
@@ -36,7 +37,8 @@ from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS
 
 __all__ = ["run_flume", "key_values", "harmonic_amplitudes", "bound_and_free", "beat_modulation",
            "modulation", "clean_window", "wavelength_band", "coupling_flume", "harmonic_flume",
-           "second_harmonic_wavenumbers", "reflection_margin", "progressive_amplitude_at"]
+           "second_harmonic_wavenumbers", "reflection_margin", "progressive_amplitude_at",
+           "add_margin_argument"]
 
 
 def bound_and_free(x, z2, k_bound: float, k_free: float) -> tuple[complex, complex]:
@@ -175,6 +177,23 @@ def run_flume(scene_path, forces_path, threads=None, label: str = ""):
     job.settle()
     result = job.run()
     return job, result, time.perf_counter() - start
+
+
+def _non_negative(text: str) -> float:
+    """argparse type: a float >= 0."""
+    value = float(text)
+    if not value >= 0.0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text}")
+    return value
+
+
+def add_margin_argument(parser, default: float = 3.0) -> None:
+    """The validation scripts' ``--margin-periods`` option (:func:`reflection_margin`'s
+    ``periods_of_spread``, >= 0; a negative value is a parser error naming it)."""
+    parser.add_argument("--margin-periods", type=_non_negative, default=default,
+                        help="longest periods (beyond half the ramp) by which the end-wall "
+                             "reflection comes back after the window (0: the front at c_g "
+                             "just at the window's end, as before 2026-12-24)")
 
 
 def key_values(parser, option: str, items) -> dict:
