@@ -71,14 +71,21 @@ def main(argv=None) -> int:
                     help="farthest gauge (m from the paddle; default 2.5). The issue's band is "
                          "1-2 wavelengths (2.02-4.05 m): --gauges-to 4.1 lengthens the flume "
                          "and the run (about 1.35x at dx = 0.012 m)")
+    ap.add_argument("--gauges-from", type=float, default=0.5, metavar="X0",
+                    help="nearest gauge (m from the paddle; default 0.5, beyond 1.5 h). A "
+                         "diagnostic nearer the paddle reads its evanescent near field too, "
+                         "and the means over all gauges then include it")
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/regular_wave"))
     args = ap.parse_args(argv)
+    if not 0.0 < args.gauges_from < args.gauges_to:
+        ap.error(f"--gauges-from must be > 0 and below --gauges-to ({args.gauges_to:g} m), "
+                 f"got {args.gauges_from:g}")
     out = args.out
     period, height = args.period, args.height
     out.mkdir(parents=True, exist_ok=True)
     ramp = 2.0 * period
-    gauges = np.round(np.arange(0.5, args.gauges_to + 1e-9, GAUGE_SPACING), 6)
+    gauges = np.round(np.arange(args.gauges_from, args.gauges_to + 1e-9, GAUGE_SPACING), 6)
     t0, t1, _ = clean_window([period], DEPTH, gauges.max(), 1.0, ramp, duration=2 * period)
     physics = {}
     if args.alpha is not None:
