@@ -75,6 +75,8 @@ def main(argv=None) -> int:
                     help="nearest gauge (m from the paddle; default 0.5, beyond 1.5 h). A "
                          "diagnostic nearer the paddle reads its evanescent near field too, "
                          "and the means over all gauges then include it")
+    ap.add_argument("--no-absorption", action="store_true",
+                    help="turn the paddle's active absorption off (diagnostic)")
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/regular_wave"))
     args = ap.parse_args(argv)
@@ -102,7 +104,8 @@ def main(argv=None) -> int:
     # with half a wavelength along the flume, a partly standing wave)
     scene = harmonic_flume(height, period, DEPTH, args.dx, 1, gauges.tolist(), t1,
                            ramp_time=ramp, margin_time=reflection_margin(ramp, period, 1.0),
-                           physics=physics or None, numerics=numerics or None, warn=False)
+                           physics=physics or None, numerics=numerics or None,
+                           absorption=not args.no_absorption, warn=False)
     path = write_scene(scene, out / "scene.yaml")
     print(f"H = {height:g} m, T = {period:g} s, dx = {args.dx:g} m, window {t0:.2f}-{t1:.2f} s, "
           f"physics {physics or 'scene defaults'}, numerics {numerics or 'scene defaults'}",
@@ -132,6 +135,7 @@ def main(argv=None) -> int:
     passed = abs(judged_error) <= HEIGHT_TOLERANCE and abs(wavelength_error) <= WAVELENGTH_TOLERANCE
     summary = {
         "dx_m": args.dx, "period_s": period, "height_target_m": height,
+        "absorption": not args.no_absorption,
         "particles": int(job.solver.n), "physics": physics, "numerics": numerics,
         "window_s": [t0, t1], "gauges_m": gauges.tolist(),
         "height_mean_m": float(heights.mean()), "height_min_m": float(heights.min()),
