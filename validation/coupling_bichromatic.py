@@ -19,7 +19,7 @@ gauge at x_c before 2026-12-25), then the flume is run again from the start and 
 against the same target.
 
 Usage: python validation/coupling_bichromatic.py [--dx 0.025] [--threads N]
-           [--amplitude-scale 1.0] [--calibrate] [--margin-periods 3]
+           [--amplitude-scale 1.0] [--calibrate [--passes 1]] [--margin-periods 3]
            [--window-periods 2] [--numerics KEY=VALUE ...] [--physics KEY=VALUE ...] [--profile]
            [--out validation/out/coupling]
 Writes target.csv (the record), scene.yaml, forces.nc, components.csv, summary.json and
@@ -75,6 +75,9 @@ def main(argv=None) -> int:
                     help="turn the paddle's active absorption off (diagnostic)")
     ap.add_argument("--calibrate", action="store_true",
                     help="then correct the driving record per component and run again")
+    ap.add_argument("--passes", type=int, default=1,
+                    help="with --calibrate: calibration passes, each from the run before "
+                         "(the target stays the record's components)")
     ap.add_argument("--window-periods", type=int, default=2,
                     help="common periods (2.6 s) in the analysis window (1 before 2026-12-24)")
     ap.add_argument("--numerics", nargs="*", default=[], metavar="KEY=VALUE",
@@ -86,6 +89,8 @@ def main(argv=None) -> int:
                     help="scene physics fields, e.g. artificial_alpha=0 (diagnostic)")
     add_margin_argument(ap)
     args = ap.parse_args(argv)
+    if args.passes < 1:
+        ap.error(f"--passes must be >= 1, got {args.passes}")
     if args.window_periods < 1:
         ap.error(f"--window-periods must be >= 1, got {args.window_periods}")
     args.numerics = key_values(ap, "--numerics", args.numerics)
@@ -98,31 +103,36 @@ def main(argv=None) -> int:
     first = run_pass(args, record, args.out, amplitudes, "")
     if not args.calibrate:
         return 0 if first["pass"] else 1
-    t0, t1 = first["window_s"]
-    ds = xr.open_dataset(args.out / "forces.nc", decode_timedelta=False)
     wanted = decompose(t_rec, target(t_rec, amplitudes))
-    # the same five gauges as the judgement, carried to x_c as one progressive wave
-    x_all = ds.gauge_x.values.astype(float)
-    near = np.abs(x_all - X_COUPLING) <= CLUSTER_OFFSETS.max() + 1e-9
-    drive = calibrate_components(wanted, ds.time.values,
-                                 ds.gauge_elevation.values[near].astype(float),
-                                 window=(t0, t1), gauge_x=x_all[near], x_section=X_COUPLING,
-                                 depth=DEPTH)
-    ds.close()
-    gain = drive.amplitude / wanted.amplitude
-    shift = np.degrees((drive.phase - wanted.phase + np.pi) % (2 * np.pi) - np.pi)
-    print("calibration: amplitude gain " + ", ".join(f"{g:.3f}" for g in gain)
-          + "; phase shift " + ", ".join(f"{p:+.1f}" for p in shift) + " deg", flush=True)
-    calibrated = args.out / "calibrated"
-    calibrated.mkdir(exist_ok=True)
-    drive_path = write_record(calibrated / "drive.csv", t_rec, drive.elevation(t_rec),
-                              "driving record after one calibration pass (coupling_bichromatic.py)")
-    second = run_pass(args, drive_path, calibrated, amplitudes, " (calibrated)",
-                      extra={"calibration_gain": gain.tolist(),
-                             "calibration_phase_shift_deg": shift.tolist(),
-                             "first_pass_amplitude_ratio": first["amplitude_ratio"],
-                             "first_pass_phase_error_deg": first["phase_error_deg"]})
-    return 0 if second["pass"] else 1
+    driven, result, out = wanted, first, args.out
+    for n in range(1, args.passes + 1):
+        # the same five gauges as the judgement, carried to x_c as one progressive wave
+        t0, t1 = result["window_s"]
+        with xr.open_dataset(out / "forces.nc", decode_timedelta=False) as ds:
+            x_all = ds.gauge_x.values.astype(float)
+            near = np.abs(x_all - X_COUPLING) <= CLUSTER_OFFSETS.max() + 1e-9
+            drive = calibrate_components(driven, ds.time.values,
+                                         ds.gauge_elevation.values[near].astype(float),
+                                         target=wanted, window=(t0, t1), gauge_x=x_all[near],
+                                         x_section=X_COUPLING, depth=DEPTH)
+        gain = drive.amplitude / wanted.amplitude
+        shift = np.degrees((drive.phase - wanted.phase + np.pi) % (2 * np.pi) - np.pi)
+        print(f"calibration pass {n}: amplitude gain " + ", ".join(f"{g:.3f}" for g in gain)
+              + "; phase shift " + ", ".join(f"{p:+.1f}" for p in shift) + " deg", flush=True)
+        out = args.out / ("calibrated" if n == 1 else f"calibrated{n}")
+        out.mkdir(exist_ok=True)
+        drive_path = write_record(out / "drive.csv", t_rec, drive.elevation(t_rec),
+                                  f"driving record after {n} calibration pass(es) "
+                                  "(coupling_bichromatic.py)")
+        label = " (calibrated)" if n == 1 else f" (calibrated x{n})"
+        result = run_pass(args, drive_path, out, amplitudes, label,
+                          extra={"calibration_passes": n,
+                                 "calibration_gain": gain.tolist(),
+                                 "calibration_phase_shift_deg": shift.tolist(),
+                                 "first_pass_amplitude_ratio": first["amplitude_ratio"],
+                                 "first_pass_phase_error_deg": first["phase_error_deg"]})
+        driven = drive
+    return 0 if result["pass"] else 1
 
 
 def write_record(path: Path, t, eta, title: str) -> Path:
