@@ -38,9 +38,9 @@ import xarray as xr
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import (add_margin_argument, clean_window, coupling_flume, harmonic_amplitudes,
-                                       key_values, progressive_amplitude_at, reflection_margin,
-                                       run_flume)
+from sphflume.validation.waves import (add_margin_argument, clean_window, coupling_flume,
+                                       harmonic_amplitudes, key_values, progressive_amplitude_at,
+                                       reflection_margin, run_flume)
 from sphflume.waves.coupling import calibrate_components, decompose
 from sphflume.waves.dispersion import wavenumber
 
