@@ -71,7 +71,8 @@ def register(sub) -> None:
     k.add_argument("--gauge", required=True, nargs="+", metavar="NAME",
                    help="the gauge at the coupling section, or several around it (fitted as "
                    "one progressive wave at x_coupling: averages the surface reading's "
-                   "particle-scale noise)")
+                   "particle-scale noise); give it after SCENE and FORCES, since it takes "
+                   "the names that follow it")
     k.add_argument("--window", type=float, nargs=2, required=True, metavar=("T0", "T1"),
                    help="analysis window, s: after every component has reached the gauge, "
                    "before reflections come back")
