@@ -272,7 +272,7 @@ def test_scene_calibrate_command_fits_a_gauge_cluster(tmp_path, capsys):
     argv = ["scene", "calibrate", str(scene_path), str(forces), "--gauge", *names,
             "--window", "4", "6.6", "-o", str(out)]
     assert main(argv) == 0
-    assert "5 gauge(s) at x = 0.9-1.1 m" in capsys.readouterr().out
+    assert "5 gauges at x = 0.9-1.1 m" in capsys.readouterr().out
     new = load_scene(out, warn=False).paddle.wave.components
     z_new = np.array(new.amplitude) * np.exp(1j * np.array(new.phase))
     assert np.allclose(z_new, z / response, rtol=1e-9, atol=1e-12)
@@ -286,6 +286,20 @@ def test_scene_calibrate_command_fits_a_gauge_cluster(tmp_path, capsys):
     capsys.readouterr()
     assert main(argv[:4] + ["--gauge", names[0], names[0]] + argv[9:]) == 2
     assert "named twice" in capsys.readouterr().err
+    # --near selects the gauges by their distance from x_coupling: the same five
+    near = ["scene", "calibrate", str(scene_path), str(forces), "--near", "0.1",
+            "--window", "4", "6.6", "-o", str(tmp_path / "near.yaml")]
+    assert main(near) == 0
+    assert "5 gauges at x = 0.9-1.1 m" in capsys.readouterr().out
+    assert load_scene(tmp_path / "near.yaml", warn=False).paddle.wave.components == \
+        load_scene(out, warn=False).paddle.wave.components
+    near[5] = "0.01"  # only the gauge at x_c: the drive of its own amplitudes
+    assert main(near) == 0
+    assert "1 gauge at x = 1 m" in capsys.readouterr().out
+    assert main(near[:4] + ["--near", "-1"] + near[6:]) == 2
+    assert "must be >= 0" in capsys.readouterr().err
+    with pytest.raises(SystemExit):  # --gauge and --near exclude each other
+        main(argv[:-2] + ["--near", "0.1", "-o", str(out)])
 
 
 def test_scene_calibrate_command_writes_the_corrected_components(tmp_path, capsys):

@@ -68,11 +68,15 @@ def register(sub) -> None:
         "paddle.wave.components; run it from the start.")
     k.add_argument("scene", help="the scene YAML that was run")
     k.add_argument("forces", help="its forces.nc")
-    k.add_argument("--gauge", required=True, nargs="+", metavar="NAME",
-                   help="the gauge at the coupling section, or several around it (fitted as "
-                   "one progressive wave at x_coupling: averages the surface reading's "
-                   "particle-scale noise); give it after SCENE and FORCES, since it takes "
-                   "the names that follow it")
+    which = k.add_mutually_exclusive_group(required=True)
+    which.add_argument("--gauge", nargs="+", metavar="NAME",
+                       help="the gauge at the coupling section, or several around it (fitted "
+                       "as one progressive wave at x_coupling: averages the surface "
+                       "reading's particle-scale noise); give it after SCENE and FORCES, "
+                       "since it takes the names that follow it")
+    which.add_argument("--near", type=float, metavar="DISTANCE",
+                       help="instead of --gauge: every gauge within DISTANCE (m) of "
+                       "x_coupling")
     k.add_argument("--window", type=float, nargs=2, required=True, metavar=("T0", "T1"),
                    help="analysis window, s: after every component has reached the gauge, "
                    "before reflections come back")
@@ -205,6 +209,17 @@ def _calibrate(args) -> int:
                                  f"from {args.scene}'s (the target must have the driven "
                                  f"frequencies)")
     gauge_x = {g.name: g.x for g in scene.gauges}
+    if args.near is not None:
+        x_c = scene.paddle.wave.x_coupling
+        if not args.near >= 0.0:
+            return input_error(prog, f"--near: must be >= 0 m, got {args.near:g}")
+        args.gauge = [g for g, x in gauge_x.items() if abs(x - x_c) <= args.near + 1e-9]
+        if not args.gauge:
+            closest = min(gauge_x.items(), key=lambda item: abs(item[1] - x_c), default=None)
+            where = ("no gauges" if closest is None else
+                     f"the closest, {closest[0]!r}, is {abs(closest[1] - x_c):.3g} m away")
+            return input_error(prog, f"--near {args.near:g}: no gauge of {args.scene} within "
+                                     f"{args.near:g} m of x_coupling = {x_c:g} m ({where})")
     for name in args.gauge:
         if name not in gauge_x:
             return input_error(prog, f"--gauge: {name!r} is not a gauge of {args.scene} "
@@ -236,8 +251,9 @@ def _calibrate(args) -> int:
     except (OSError, ValueError) as exc:
         return input_error(prog, f"{args.forces}: {exc}")
     xs = [gauge_x[name] for name in args.gauge]
-    print(f"{prog}: {len(xs)} gauge(s) at x = {min(xs):g}-{max(xs):g} m, coupling section "
-          f"x_c = {x_section:g} m, window {t0:g}-{t1:g} s")
+    where = (f"1 gauge at x = {xs[0]:g} m" if len(xs) == 1 else
+             f"{len(xs)} gauges at x = {min(xs):g}-{max(xs):g} m")
+    print(f"{prog}: {where}, coupling section x_c = {x_section:g} m, window {t0:g}-{t1:g} s")
     wave = dataclasses.replace(scene.paddle.wave, components=new)
     calibrated = dataclasses.replace(scene, paddle=dataclasses.replace(scene.paddle, wave=wave))
     for k in np.argsort(target.amplitude)[::-1][:5]:
