@@ -36,9 +36,9 @@ import xarray as xr
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import (clean_window, harmonic_amplitudes, harmonic_flume,
-                                       key_values, reflection_margin, run_flume,
-                                       wavelength_band)
+from sphflume.validation.waves import (add_margin_argument, clean_window, harmonic_amplitudes,
+                                       harmonic_flume, key_values, reflection_margin,
+                                       run_flume, wavelength_band)
 from sphflume.waves.dispersion import wavenumber
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.06, 1.3
@@ -77,6 +77,7 @@ def main(argv=None) -> int:
                          "and the means over all gauges then include it")
     ap.add_argument("--no-absorption", action="store_true",
                     help="turn the paddle's active absorption off (diagnostic)")
+    add_margin_argument(ap, default=1.0)
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/regular_wave"))
     args = ap.parse_args(argv)
@@ -103,7 +104,8 @@ def main(argv=None) -> int:
     # reflection at the far gauges in the second half of the window: heights modulated +-25 %
     # with half a wavelength along the flume, a partly standing wave)
     scene = harmonic_flume(height, period, DEPTH, args.dx, 1, gauges.tolist(), t1,
-                           ramp_time=ramp, margin_time=reflection_margin(ramp, period, 1.0),
+                           ramp_time=ramp,
+                           margin_time=reflection_margin(ramp, period, args.margin_periods),
                            physics=physics or None, numerics=numerics or None,
                            absorption=not args.no_absorption, warn=False)
     path = write_scene(scene, out / "scene.yaml")
@@ -137,7 +139,7 @@ def main(argv=None) -> int:
         "dx_m": args.dx, "period_s": period, "height_target_m": height,
         "absorption": not args.no_absorption,
         "particles": int(job.solver.n), "physics": physics, "numerics": numerics,
-        "window_s": [t0, t1], "gauges_m": gauges.tolist(),
+        "window_s": [t0, t1], "margin_periods": args.margin_periods, "gauges_m": gauges.tolist(),
         "height_mean_m": float(heights.mean()), "height_min_m": float(heights.min()),
         "height_max_m": float(heights.max()), "height_error": height_error,
         "height_slope_per_m": float(np.polyfit(gauges, heights, 1)[0]),
