@@ -104,6 +104,12 @@ def test_read_csv_and_netcdf(tmp_path):
     ds.to_netcdf(nc)
     tn, en = read_elevation_series(nc, variable="gauge_elevation", gauge="g1")
     assert np.array_equal(tn, t) and np.allclose(en, 2 * eta)
+    # several gauges from one read, in the order asked
+    tn, en = read_elevation_series(nc, variable="gauge_elevation", gauge=["g1", "g0"])
+    assert np.array_equal(tn, t) and en.shape == (2, t.size)
+    assert np.allclose(en, [2 * eta, eta])
+    with pytest.raises(ValueError, match="got 'g2'"):
+        read_elevation_series(nc, variable="gauge_elevation", gauge=["g0", "g2"])
     with pytest.raises(ValueError, match="gauge dimension"):
         read_elevation_series(nc, variable="gauge_elevation")
     with pytest.raises(ValueError, match="no variable"):

@@ -6,7 +6,7 @@ piston through `paddle.wave.type: series` (sphflume.waves.coupling). Five gauges
 ... x_c + 0.1 m are analysed over a window of two common periods (``--window-periods``) after
 both components have arrived and before the end-wall reflection (with its dispersed front:
 ``--margin-periods``) comes back; each component's amplitude and phase at x_c are fitted as
-one progressive wave over the five (validation.waves.progressive_amplitude_at: one gauge's
+one progressive wave over the five (sphflume.waves.coupling.carried_to_section: one gauge's
 surface reading carries particle-scale noise) and must be within 10 % and 15 degrees of the
 target (issue #8); the gauge at x_c alone is reported beside. ``--numerics cfl=0.2001`` makes
 a round-off twin, the run's own noise.
@@ -23,8 +23,9 @@ Usage: python validation/coupling_bichromatic.py [--dx 0.025] [--threads N]
            [--window-periods 2] [--numerics KEY=VALUE ...] [--physics KEY=VALUE ...] [--profile]
            [--out validation/out/coupling]
 Writes target.csv (the record), scene.yaml, forces.nc, components.csv, summary.json and
-coupling.png (with --profile also profile.csv) into --out (the calibrated pass: the same in --out/calibrated, its driving
-record as drive.csv), and prints the numbers.
+coupling.png (with --profile also profile.csv) into --out (calibration pass n: the same in
+--out/calibrated, --out/calibrated2, ..., with its driving record as drive.csv), and prints
+the numbers.
 """
 from __future__ import annotations
 
@@ -39,9 +40,9 @@ import xarray as xr
 from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.validation.waves import (add_margin_argument, clean_window, coupling_flume,
-                                       harmonic_amplitudes, key_values, progressive_amplitude_at,
-                                       reflection_margin, run_flume)
-from sphflume.waves.coupling import calibrate_components, decompose
+                                       harmonic_amplitudes, key_values, reflection_margin,
+                                       run_flume)
+from sphflume.waves.coupling import calibrate_components, carried_to_section, decompose
 from sphflume.waves.dispersion import wavenumber
 
 DEPTH = 0.326
@@ -51,7 +52,7 @@ PHASES = np.array([0.7, -2.1])
 X_COUPLING = 1.0
 COMMON_PERIOD = 2.6  # s, of the two components
 # gauges around x_c (m): each component's amplitude at x_c is fitted as one progressive wave
-# over them (validation.waves.progressive_amplitude_at); the gauge at x_c alone is reported too
+# over them (waves.coupling.carried_to_section); the gauge at x_c alone is reported too
 CLUSTER_OFFSETS = np.array([-0.1, -0.05, 0.0, 0.05, 0.1])
 AMPLITUDE_TOLERANCE = 0.10
 PHASE_TOLERANCE_DEG = 15.0
@@ -110,7 +111,7 @@ def main(argv=None) -> int:
         t0, t1 = result["window_s"]
         with xr.open_dataset(out / "forces.nc", decode_timedelta=False) as ds:
             x_all = ds.gauge_x.values.astype(float)
-            near = np.abs(x_all - X_COUPLING) <= CLUSTER_OFFSETS.max() + 1e-9
+            near = _in_cluster(x_all)
             drive = calibrate_components(driven, ds.time.values,
                                          ds.gauge_elevation.values[near].astype(float),
                                          target=wanted, window=(t0, t1), gauge_x=x_all[near],
@@ -146,6 +147,11 @@ def write_record(path: Path, t, eta, title: str) -> Path:
 def _phase_error_deg(z) -> np.ndarray:
     """Phase of the complex amplitudes ``z`` at x_c minus the target's, wrapped to +-180 deg."""
     return np.degrees((np.angle(z) - PHASES + np.pi) % (2 * np.pi) - np.pi)
+
+
+def _in_cluster(x) -> np.ndarray:
+    """Mask of the gauge positions x (m) in the cluster around x_c (CLUSTER_OFFSETS)."""
+    return np.abs(np.asarray(x, dtype=float) - X_COUPLING) <= CLUSTER_OFFSETS.max() + 1e-9
 
 
 def _gauge_at(ds, x: float) -> np.ndarray:
@@ -185,15 +191,14 @@ def run_pass(args, record: Path, out: Path, amplitudes, label: str, extra=None) 
     z_all = harmonic_amplitudes(t[inside], ds.gauge_elevation.values[:, inside], 1.0 / PERIODS)
     x_all = ds.gauge_x.values.astype(float)
     z_single = z_all[int(np.argmin(np.abs(x_all - X_COUPLING)))]
-    near = np.abs(x_all - X_COUPLING) <= CLUSTER_OFFSETS.max() + 1e-9
+    near = _in_cluster(x_all)
     x_gauges = x_all[near]
-    k = np.array([float(wavenumber(T, DEPTH)) for T in PERIODS])
-    z = np.array([progressive_amplitude_at(x_gauges, z_all[near, i], k[i], X_COUPLING)
-                  for i in range(len(PERIODS))])
+    z = carried_to_section(z_all[near], x_gauges, 1.0 / PERIODS, X_COUPLING, DEPTH)
     if args.profile:
         # each gauge against the target carried there as a linear progressive wave
         lines = ["x_m," + ",".join(f"amplitude_ratio_T{T:.4f},phase_error_deg_T{T:.4f}"
                                    for T in PERIODS)]
+        k = np.array([float(wavenumber(T, DEPTH)) for T in PERIODS])
         for x, zx in zip(x_all, z_all):
             expected = amplitudes * np.exp(1j * (PHASES - k * (x - X_COUPLING)))
             err = np.degrees(np.angle(zx / expected))

@@ -209,17 +209,18 @@ def _calibrate(args) -> int:
                                  f"from {args.scene}'s (the target must have the driven "
                                  f"frequencies)")
     gauge_x = {g.name: g.x for g in scene.gauges}
+    x_section = scene.paddle.wave.x_coupling
     if args.near is not None:
-        x_c = scene.paddle.wave.x_coupling
         if not args.near >= 0.0:
             return input_error(prog, f"--near: must be >= 0 m, got {args.near:g}")
-        args.gauge = [g for g, x in gauge_x.items() if abs(x - x_c) <= args.near + 1e-9]
+        args.gauge = [g for g, x in gauge_x.items() if abs(x - x_section) <= args.near + 1e-9]
         if not args.gauge:
-            closest = min(gauge_x.items(), key=lambda item: abs(item[1] - x_c), default=None)
+            closest = min(gauge_x.items(), key=lambda item: abs(item[1] - x_section),
+                          default=None)
             where = ("no gauges" if closest is None else
-                     f"the closest, {closest[0]!r}, is {abs(closest[1] - x_c):.3g} m away")
+                     f"the closest, {closest[0]!r}, is {abs(closest[1] - x_section):.3g} m away")
             return input_error(prog, f"--near {args.near:g}: no gauge of {args.scene} within "
-                                     f"{args.near:g} m of x_coupling = {x_c:g} m ({where})")
+                                     f"{args.near:g} m of x_coupling = {x_section:g} m ({where})")
     for name in args.gauge:
         if name not in gauge_x:
             return input_error(prog, f"--gauge: {name!r} is not a gauge of {args.scene} "
@@ -229,28 +230,19 @@ def _calibrate(args) -> int:
     t0, t1 = args.window
     if not t1 > t0:
         return input_error(prog, f"--window: end {t1:g} s is not after start {t0:g} s")
-    x_section = scene.paddle.wave.x_coupling
+    xs = [gauge_x[name] for name in args.gauge]
     try:
-        records = []
-        for name in args.gauge:
-            time, eta = read_elevation_series(args.forces, "gauge_elevation", name)
-            if records and not np.array_equal(time, records[0][0]):
-                raise ValueError(f"gauge {name!r} has another time axis than {args.gauge[0]!r}")
-            records.append((time, eta))
-        time = records[0][0]
+        time, eta = read_elevation_series(args.forces, "gauge_elevation", args.gauge)
         step = float(np.median(np.diff(time))) if time.size > 1 else 0.0
         if time.size and (t0 < time[0] or t1 > time[-1] + 1.5 * step):
             raise ValueError(f"--window {t0:g}-{t1:g} s is outside the record "
                              f"({time[0]:g}-{time[-1]:g} s)")
         # the gauges' amplitudes carried to x_coupling as one progressive wave (one gauge
         # there: its own amplitudes)
-        new = calibrate_components(driven, time, np.array([eta for _, eta in records]),
-                                   target=target, window=(t0, t1),
-                                   gauge_x=[gauge_x[name] for name in args.gauge],
-                                   x_section=x_section, depth=scene.paddle_depth())
+        new = calibrate_components(driven, time, eta, target=target, window=(t0, t1),
+                                   gauge_x=xs, x_section=x_section, depth=scene.paddle_depth())
     except (OSError, ValueError) as exc:
         return input_error(prog, f"{args.forces}: {exc}")
-    xs = [gauge_x[name] for name in args.gauge]
     where = (f"1 gauge at x = {xs[0]:g} m" if len(xs) == 1 else
              f"{len(xs)} gauges at x = {min(xs):g}-{max(xs):g} m")
     print(f"{prog}: {where}, coupling section x_c = {x_section:g} m, window {t0:g}-{t1:g} s")

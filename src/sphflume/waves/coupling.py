@@ -53,7 +53,8 @@ from sphflume.waves.linear import piston_transfer_kh
 __all__ = [
     "Decomposition", "read_elevation_series", "uniform_series", "periodogram",
     "significant_components", "decompose", "paddle_phase", "piston_displacement_amplitude",
-    "harmonic_amplitudes", "progressive_amplitude_at", "section_amplitudes", "calibrated_drive",
+    "harmonic_amplitudes", "progressive_amplitude_at", "section_amplitudes",
+    "carried_to_section", "calibrated_drive",
     "same_frequencies", "calibrate_components", "DEFAULT_ENERGY_FRACTION",
 ]
 
@@ -88,13 +89,14 @@ class Decomposition:
         return np.cos(arg) @ self.amplitude
 
 
-def read_elevation_series(path, variable: str = "elevation", gauge: str | None = None):
+def read_elevation_series(path, variable: str = "elevation", gauge=None):
     """Read (time s, elevation m) arrays from a CSV or netCDF file.
 
     CSV (any suffix but ``.nc``/``.nc4``/``.cdf``): a header row naming the columns; columns
     ``time`` and ``variable`` are read. netCDF: ``variable`` on the ``time`` coordinate; when it
     also has a ``gauge`` dimension (sphflume's ``forces.nc``: ``gauge_elevation``), ``gauge``
-    names the gauge. Rows with a non-finite value are errors, not dropped.
+    names the gauge, or is a list of names: then the elevation is (n_gauges, n_t), in that
+    order, from one read of the file. Rows with a non-finite value are errors, not dropped.
     """
     path = Path(path)
     if path.suffix.lower() in (".nc", ".nc4", ".cdf"):
@@ -105,15 +107,20 @@ def read_elevation_series(path, variable: str = "elevation", gauge: str | None =
                 raise ValueError(f"{path}: no variable {variable!r} "
                                  f"(has: {', '.join(sorted(map(str, ds.data_vars)))})")
             da = ds[variable]
+            several = gauge is not None and not isinstance(gauge, str)
             if "gauge" in da.dims:
                 names = [str(g) for g in da["gauge"].values]
-                if gauge is None or gauge not in names:
-                    raise ValueError(f"{path}: {variable} has a gauge dimension; name one of "
-                                     f"{names} (got {gauge!r})")
-                da = da.isel(gauge=names.index(gauge))
+                wanted = list(gauge) if several else [gauge]
+                for one in wanted:
+                    if one is None or one not in names:
+                        raise ValueError(f"{path}: {variable} has a gauge dimension; name one "
+                                         f"of {names} (got {one!r})")
+                picked = [names.index(one) for one in wanted]
+                da = da.isel(gauge=picked).transpose("gauge", ...) if several else \
+                    da.isel(gauge=picked[0])
             elif gauge is not None:
                 raise ValueError(f"{path}: {variable} has no gauge dimension (gauge={gauge!r})")
-            if da.dims != ("time",):
+            if da.dims != (("gauge", "time") if several else ("time",)):
                 raise ValueError(f"{path}: {variable} must depend on time only, has dims "
                                  f"{da.dims}")
             time = np.asarray(da["time"].values, dtype=float)
@@ -297,11 +304,22 @@ def section_amplitudes(time, measured, frequency, gauge_x=None, x_section: float
         if measured.shape[0] != 1:
             raise ValueError(f"{measured.shape[0]} records need their gauge positions gauge_x")
         return z_gauges[0]
-    gauge_x = np.asarray(gauge_x, dtype=float).ravel()
-    if gauge_x.size != measured.shape[0]:
-        raise ValueError(f"{gauge_x.size} gauge positions for {measured.shape[0]} records")
     if x_section is None or depth is None:
         raise ValueError("gauge positions need the section x_section and the depth")
+    return carried_to_section(z_gauges, gauge_x, frequency, x_section, depth, g)
+
+
+def carried_to_section(z_gauges, gauge_x, frequency, x_section: float, depth: float,
+                       g: float = 9.81) -> np.ndarray:
+    """Complex amplitudes (n_freq,) (m) at ``x_section`` (m) of the gauges' fitted amplitudes
+    ``z_gauges`` (n_gauges, n_freq) at ``gauge_x`` (m): per frequency (Hz) the one wave
+    travelling +x that fits them (:func:`progressive_amplitude_at`, wavenumber of linear
+    dispersion in ``depth`` (m))."""
+    z_gauges = np.atleast_2d(np.asarray(z_gauges, dtype=complex))
+    gauge_x = np.asarray(gauge_x, dtype=float).ravel()
+    frequency = np.asarray(frequency, dtype=float).ravel()
+    if gauge_x.size != z_gauges.shape[0]:
+        raise ValueError(f"{gauge_x.size} gauge positions for {z_gauges.shape[0]} records")
     k = np.atleast_1d(wavenumber(1.0 / frequency, depth, g))
     return np.array([progressive_amplitude_at(gauge_x, z_gauges[:, i], k[i], x_section)
                      for i in range(frequency.size)])
@@ -352,8 +370,9 @@ def calibrate_components(driven, time, measured, target=None,
     pass): the components that make the flume reproduce ``target`` (default ``driven``, i.e.
     after the first run) at x_c, from the gauge record ``measured`` of a run driven by
     ``driven`` (or the records of gauges at ``gauge_x`` around ``x_section``: see
-    :func:`section_amplitudes`). Components are a :class:`Decomposition` or a scene's ``WaveComponents``
-    (anything with ``frequency``, ``amplitude``, ``phase``); the result has ``driven``'s type
+    :func:`section_amplitudes`). Components are a :class:`Decomposition` or a scene's
+    ``WaveComponents`` (anything with ``frequency``, ``amplitude``, ``phase``); the result has
+    ``driven``'s type
     (tuples of floats where it had tuples). The target's frequencies must be the driven ones."""
     target = driven if target is None else target
     if not same_frequencies(driven, target):
