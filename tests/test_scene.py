@@ -195,6 +195,42 @@ def test_wall_clearance_is_configurable():
     assert p.x.size == 48 * 24  # the column at each side wall and the bed row are dropped
 
 
+def test_lattice_jitter_moves_nodes_within_bounds_reproducibly():
+    plain = scene_from_dict(tank_dict(), warn=False).fluid_particles()
+    jitter = {"dx": 0.02, "lattice_jitter": 0.05}
+    a = scene_from_dict(tank_dict(numerics=jitter), warn=False)
+    pa = a.fluid_particles()
+    pb = scene_from_dict(tank_dict(numerics=jitter), warn=False).fluid_particles()
+    pc = scene_from_dict(tank_dict(numerics={**jitter, "lattice_seed": 7}),
+                         warn=False).fluid_particles()
+    dx_off, dz_off = pa.x - plain.x, pa.z - plain.z
+    assert pa.x.size == plain.x.size
+    assert np.abs(dx_off).max() <= 0.05 * 0.02 and np.abs(dz_off).max() <= 0.05 * 0.02
+    # uniform in [-0.05 dx, 0.05 dx]: the largest offset near the bound, the mean near 0
+    assert np.abs(dx_off).max() > 0.9 * 0.05 * 0.02
+    assert abs(dz_off.mean()) < 0.1 * 0.05 * 0.02
+    assert np.array_equal(pa.x, pb.x) and np.array_equal(pa.z, pb.z)  # seeded
+    assert not np.array_equal(pa.x, pc.x)  # another seed, other offsets
+    # the hydrostatic density follows the moved heights
+    num = a.numerics
+    assert np.allclose(pa.density, hydrostatic_density(pa.z, 0.5, num.rest_density,
+                                                       num.sound_speed, num.gravity), rtol=1e-14)
+    assert min_wall_distance(a, pa.x, pa.z).min() >= 0.01 - 0.05 * 0.02 - 1e-12
+    # zero jitter is the lattice itself
+    p0 = scene_from_dict(tank_dict(numerics={"dx": 0.02, "lattice_jitter": 0.0}),
+                         warn=False).fluid_particles()
+    assert np.array_equal(p0.x, plain.x) and np.array_equal(p0.z, plain.z)
+
+
+def test_lattice_jitter_must_leave_the_wall_clearance():
+    text = errors_of(tank_dict(numerics={"dx": 0.02, "lattice_jitter": 0.1,
+                                         "wall_clearance": 0.1}))
+    assert "numerics.lattice_jitter: 0.1" in text and "wall_clearance = 0.1" in text
+    assert "allowed: lattice_jitter < wall_clearance / sqrt(2) = 0.0707" in text
+    assert "numerics.lattice_jitter: 0.3 is out of range" in errors_of(
+        tank_dict(numerics={"dx": 0.02, "lattice_jitter": 0.3}))
+
+
 def test_sloped_wall_clearance_and_side():
     # a 1:2 beach; fluid above it (left of travel towards +x)
     data = tank_dict(walls=[{"name": "beach", "vertices": [[0, 0.6], [0, 0], [0.4, 0], [1.4, 0.5],

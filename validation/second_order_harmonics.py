@@ -21,6 +21,8 @@ reported as the check that it is (0.06-0.07 with the margin, 0.29 without, 2026-
 
 Usage: python validation/second_order_harmonics.py [--dx 0.03] [--threads N]
                                                      [--margin-periods 3]
+                                                     [--numerics KEY=VALUE ...]
+                                                     [--physics KEY=VALUE ...]
                                                      [--out validation/out/second_order]
 Writes scene_order{1,2}.yaml, forces_order{1,2}.nc, harmonics.csv, summary.json and
 second_order.png into --out, and prints the numbers.
@@ -39,7 +41,7 @@ from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.validation.waves import (add_margin_argument, beat_modulation, bound_and_free,
                                        clean_window, harmonic_amplitudes, harmonic_flume,
-                                       modulation, reflection_margin, run_flume,
+                                       key_values, modulation, reflection_margin, run_flume,
                                        second_harmonic_wavenumbers)
 from sphflume.waves.linear import group_velocity, piston_transfer_kh
 from sphflume.waves.second_order import (madsen_second_order_amplitude,
@@ -60,9 +62,10 @@ def theory_first_order(x):
     return np.abs(a2 * np.exp(-1j * k_b * x) - free * np.exp(-1j * k_f * x)), a2, free
 
 
-def run_order(order, dx, t_end, threads, out, margin_time=0.0):
+def run_order(order, dx, t_end, threads, out, margin_time=0.0, numerics=None, physics=None):
     scene = harmonic_flume(HEIGHT, PERIOD, DEPTH, dx, order, GAUGES.tolist(), t_end,
-                           ramp_time=RAMP, margin_time=margin_time, warn=False)
+                           ramp_time=RAMP, margin_time=margin_time, warn=False,
+                           numerics=numerics or None, physics=physics or None)
     path = write_scene(scene, out / f"scene_order{order}.yaml")
     _, result, wall = run_flume(path, out / f"forces_order{order}.nc", threads,
                                 label=f"order {order}: flume "
@@ -76,7 +79,14 @@ def main(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/second_order"))
     add_margin_argument(ap)
+    ap.add_argument("--numerics", action="append", default=[], metavar="KEY=VALUE",
+                    help="a numerics field of the scene (YAML value), e.g. lattice_jitter=0.02; "
+                         "repeatable")
+    ap.add_argument("--physics", action="append", default=[], metavar="KEY=VALUE",
+                    help="a physics field of the scene (YAML value); repeatable")
     args = ap.parse_args(argv)
+    numerics = key_values(ap, "--numerics", args.numerics)
+    physics = key_values(ap, "--physics", args.physics)
     margin = reflection_margin(RAMP, PERIOD, args.margin_periods)
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
@@ -84,12 +94,15 @@ def main(argv=None) -> int:
     t0, t1, _ = clean_window([PERIOD], DEPTH, GAUGES.max(), 1.0, RAMP, slow_speed=slow,
                              duration=2 * PERIOD)
     print(f"window {t0:.3f}-{t1:.3f} s, gauges {GAUGES.min():g}-{GAUGES.max():g} m, "
-          f"dx = {args.dx:g} m", flush=True)
+          f"dx = {args.dx:g} m, numerics {numerics or 'scene defaults'}, physics "
+          f"{physics or 'scene defaults'}", flush=True)
     k_b, k_f = second_harmonic_wavenumbers(PERIOD, DEPTH)
     rows, summary = {}, {"dx_m": args.dx, "window_s": [t0, t1], "gauges_m": GAUGES.tolist(),
-                         "margin_time_s": margin, "runs": {}}
+                         "margin_time_s": margin, "numerics": numerics, "physics": physics,
+                         "runs": {}}
     for order in (1, 2):
-        result, wall, scene = run_order(order, args.dx, t1, args.threads, out, margin)
+        result, wall, scene = run_order(order, args.dx, t1, args.threads, out, margin,
+                                        numerics, physics)
         ds = xr.open_dataset(result.forces_path, decode_timedelta=False)
         t = ds.time.values
         inside = (t >= t0) & (t < t1)

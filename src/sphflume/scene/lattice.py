@@ -10,6 +10,10 @@ from every wall and block.
 A cell is filled when its centre is below the level, so the water volume per column is within
 dx/2 of the exact one.
 
+With ``numerics.lattice_jitter`` > 0 every node is then moved by a uniform random offset of
+at most that fraction of dx in x and in z (:func:`jitter_positions`, seeded by
+``numerics.lattice_seed``), before the hydrostatic density is set from the new heights.
+
 Nodes on the fluid side but nearer than the clearance to a wall (by less than dx/2: all of
 them at the default clearance dx/2) are not dropped: they are pushed out to the clearance, away from their closest wall point (:func:`push_to_wall_clearance`),
 and kept where they then lie in their region, at the clearance from every wall and at least
@@ -35,6 +39,7 @@ __all__ = [
     "region_nodes",
     "push_to_wall_clearance",
     "hydrostatic_density",
+    "jitter_positions",
     "FluidParticles",
     "scene_fluid_particles",
 ]
@@ -172,6 +177,26 @@ class FluidParticles(NamedTuple):
     region: np.ndarray  # int index into scene.fluid
 
 
+def jitter_positions(x, z, dx, jitter, seed=0):
+    """Positions moved by independent uniform offsets in [-jitter dx, +jitter dx] in x and z.
+
+    A square lattice is a metastable arrangement for the SPH pressure force: a perturbation
+    makes it rearrange into a denser, disordered packing. Left unperturbed the rearrangement
+    starts only where a wall breaks the lattice's symmetry and runs into the fluid as a front
+    (0.7 m/s at dx = 25 mm in a 0.326 m deep flume), whose packing change raises the level
+    behind it and radiates surface waves from every wall: in a still flume 2-3 mm high at
+    dx = 25 mm, and in a regular-wave flume a wave travelling back from the end wall of 5 %
+    of the incident one. A jitter of a few per cent of dx seeds the rearrangement everywhere at
+    once (validation/README.md, "The lattice's rearrangement fronts"). ``jitter`` = 0 returns
+    the positions unchanged (the same arrays); ``seed`` makes the offsets reproducible.
+    """
+    if jitter <= 0.0:
+        return x, z
+    rng = np.random.default_rng(seed)
+    offsets = rng.uniform(-jitter * dx, jitter * dx, size=(2, x.size))
+    return x + offsets[0], z + offsets[1]
+
+
 def scene_fluid_particles(scene) -> FluidParticles:
     """Fluid particles of every region of a resolved scene, hydrostatic density per region.
 
@@ -207,6 +232,7 @@ def scene_fluid_particles(scene) -> FluidParticles:
         all_surface.append(np.full(i.size, region.surface, dtype=float))
     x = np.concatenate(all_x)
     z = np.concatenate(all_z)
+    x, z = jitter_positions(x, z, dx, num.lattice_jitter, num.lattice_seed)
     surface = np.concatenate(all_surface)
     density = hydrostatic_density(z, surface, num.rest_density, num.sound_speed, num.gravity)
     return FluidParticles(x=x, z=z, density=density, region=np.concatenate(all_r))

@@ -45,6 +45,8 @@ class Numerics:
     gravity: float = 9.81
     wall_clearance: float = 0.5
     lattice_origin: Point = (0.0, 0.0)
+    lattice_jitter: float = 0.0
+    lattice_seed: int = 0
 
     @property
     def smoothing_length(self) -> float:

@@ -60,6 +60,13 @@ properties:
         $ref: "#/$defs/point"
         default: [0.0, 0.0]
         description: the fluid lattice has nodes at origin + (i + 1/2, j + 1/2) dx, m
+      lattice_jitter:
+        type: number
+        minimum: 0
+        maximum: 0.25
+        default: 0.0
+        description: "each lattice node moved by a uniform random offset of at most lattice_jitter * dx in x and in z (seeds the lattice's rearrangement everywhere at once instead of from the walls; docs/scene.md)"
+      lattice_seed: {type: integer, minimum: 0, default: 0, description: "seed of the lattice jitter's random offsets"}
   physics:
     type: object
     additionalProperties: false
