@@ -36,6 +36,10 @@ MODELS = {
     "ghost_row_sum": dict(ghost_row_sum=True),
     "all_three": dict(barrier_range_dx=0.3, ghost_row_sum=True, wall_corner_terms=True,
                       concave_corner_terms=True),
+    # the initial lattice jittered (numerics.lattice_jitter; 2026-12-25), three seeds
+    "jitter_0.02": dict(lattice_jitter=0.02),
+    "jitter_0.02_seed1": dict(lattice_jitter=0.02, lattice_seed=1),
+    "jitter_0.02_seed2": dict(lattice_jitter=0.02, lattice_seed=2),
 }
 PRESSURE_TARGET = 0.03   # issue #3: within 3 % below the top two rows
 SPEED_TARGET = 0.02      # issue #3: max speed under 2 % of sqrt(g h)
@@ -54,10 +58,10 @@ def run_one(model: str, width: float, run_time: float, path: Path) -> None:
         "crossed_walls": m.crossed_walls}))
 
 
-def run_all(out: Path, jobs: int) -> None:
+def run_all(out: Path, jobs: int, models=None) -> None:
     out.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
-    todo = [(model, w, t) for model in MODELS for w, t in SETUPS]
+    todo = [(model, w, t) for model in (models or MODELS) for w, t in SETUPS]
 
     def launch(item):
         model, w, t = item
@@ -106,7 +110,7 @@ def plot(df: pd.DataFrame, out: Path) -> None:
     for k, (model, g) in enumerate(df.groupby("model")):
         label = [f"{w:g} m, {t:g} s" for w, t in zip(g.width_m, g.run_time_s)]
         ax.scatter(100 * g.max_pressure_error, 100 * g.speed_ratio, label=model, s=40,
-                   marker="osD^"[k % 4])
+                   marker="osD^v<>p"[k % 8])
         for xv, yv, text in zip(100 * g.max_pressure_error, 100 * g.speed_ratio, label):
             ax.annotate(text, (xv, yv), fontsize=6, xytext=(3, 3), textcoords="offset points")
     ax.axvline(100 * PRESSURE_TARGET, color="0.5", ls="--", lw=0.8)
@@ -128,6 +132,8 @@ def main(argv=None) -> None:
     ap.add_argument("--run", action="store_true", help="run the tanks (else tabulate)")
     ap.add_argument("--jobs", type=int, default=2, help="runs side by side (one thread each)")
     ap.add_argument("--out", type=Path, default=HERE / "out" / "still_tank_spread")
+    ap.add_argument("--models", nargs="+", choices=sorted(MODELS), default=None,
+                    help="with --run: only these models (default: all)")
     ap.add_argument("--one", nargs=4, metavar=("MODEL", "WIDTH", "RUN_TIME", "JSON"),
                     help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -136,7 +142,7 @@ def main(argv=None) -> None:
         run_one(model, float(width), float(run_time), Path(path))
         return
     if args.run:
-        run_all(args.out, args.jobs)
+        run_all(args.out, args.jobs, args.models)
     df = tabulate(args.out)
     plot(df, args.out)
 

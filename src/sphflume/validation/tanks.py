@@ -36,10 +36,16 @@ def open_box_walls(width, height, dx, spacing_ratio=0.5):
                          spacing_ratio * dx, "left")
 
 
-def still_tank(width=1.0, depth=0.4, dx=0.02, **params) -> Solver:
+def still_tank(width=1.0, depth=0.4, dx=0.02, lattice_jitter=0.0, lattice_seed=0,
+               **params) -> Solver:
     """Tank with water at rest; the initial density is hydrostatic with zero pressure at the top
-    particle row (depth - dx/2), which is where the SPH free surface sits."""
+    particle row (depth - dx/2), which is where the SPH free surface sits. ``lattice_jitter``
+    (fraction of dx) moves the lattice's nodes as a scene's ``numerics.lattice_jitter`` does
+    (:func:`sphflume.scene.lattice.jitter_positions`); ``params`` are SolverParams fields."""
+    from sphflume.scene.lattice import jitter_positions
+
     x, z = square_lattice(0.0, width, 0.0, depth, dx)
+    x, z = jitter_positions(x, z, dx, lattice_jitter, lattice_seed)
     prm = SolverParams(dx=dx, still_water_depth=depth, still_water_level=depth, **params)
     rho = hydrostatic_density(z, depth - dx / 2, prm.rest_density, prm.stiffness, prm.gravity)
     walls = open_box_walls(width, 1.5 * depth, dx)
