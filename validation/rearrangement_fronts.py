@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -68,6 +69,8 @@ def main(argv=None) -> int:
         ap.error(f"--end-time: {args.end_time:g} s leaves no two periods after 1 s "
                  f"(allowed: > {2.0 * PERIOD + 1.0:g})")
     args.out.mkdir(parents=True, exist_ok=True)
+    # the paddle's 1 um "wave" is still water on purpose: not the loader's H/dx warning
+    warnings.filterwarnings("ignore", message=r".*H/dx = .* the wave is resolved by too few")
     rows, records = [], {}
     for jitter in args.jitter:
         run_dir = args.out / f"jitter{jitter:g}"
