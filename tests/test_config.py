@@ -1,5 +1,8 @@
 """Config schema: defaults filled, wrong types and unknown keys rejected with the key named."""
 import copy
+import math
+
+import numpy as np
 
 import pytest
 import yaml
@@ -169,6 +172,18 @@ def test_resolution_numerics_reach_every_scene_and_bad_ones_are_named():
         "predictor_corrector", 0.2, True)
     with pytest.raises(ConfigError, match=r"resolution.verlet_euler_every: 0 is"):
         validate_config({"cases": case, "resolution": {"verlet_euler_every": 0}})
+    jittered = validate_config({"cases": case, "resolution": {"lattice_jitter": 0.02,
+                                                              "lattice_seed": 3}})
+    scene = breakwater_from_config(jittered, 0.326, 0.08, dx=0.04, warn=False)
+    assert (scene.numerics.lattice_jitter, scene.numerics.lattice_seed) == (0.02, 3)
+    lattice = breakwater_from_config(validate_config({"cases": case}), 0.326, 0.08, dx=0.04,
+                                     warn=False)
+    assert lattice.numerics.lattice_jitter == 0.0
+    moved = np.hypot(scene.fluid_particles().x - lattice.fluid_particles().x,
+                     scene.fluid_particles().z - lattice.fluid_particles().z)
+    assert 0.0 < moved.max() <= 0.02 * 0.04 * math.sqrt(2.0) + 1e-15
+    with pytest.raises(ConfigError, match=r"resolution.lattice_jitter: 0.5 is out of range"):
+        validate_config({"cases": case, "resolution": {"lattice_jitter": 0.5}})
 
 
 def test_a_physics_override_with_a_box_reaches_the_scene_and_a_bad_one_is_named():

@@ -85,6 +85,13 @@ properties:
         enum: [float64, float32]
         default: float64
         description: "arithmetic of the fluid-fluid pair terms of every case (the scene's numerics.pair_precision): float32 is about 1.1x faster per step (README, Time step and integrator)"
+      lattice_jitter:
+        type: number
+        minimum: 0
+        maximum: 0.25
+        default: 0.0
+        description: "every case's initial lattice nodes moved by a seeded uniform offset of at most this fraction of dx (the scene's numerics.lattice_jitter; validation/README.md, The lattice's rearrangement fronts)"
+      lattice_seed: {type: integer, minimum: 0, default: 0, description: "seed of the lattice jitter (the scene's numerics.lattice_seed)"}
   physics:
     type: object
     default: {}

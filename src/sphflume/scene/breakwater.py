@@ -281,7 +281,7 @@ def breakwater_from_config(config: dict, d: float, H: float, **overrides) -> Sce
     """:func:`composite_breakwater` from a study config (keys ``geometry``, ``waves.period``,
     ``resolution.dx``, ``resolution.end_time``, the numerics ``resolution.integrator``,
     ``resolution.cfl``, ``resolution.verlet_euler_every``, ``resolution.verlet_lagged_damping``,
-    ``resolution.pair_precision`` and
+    ``resolution.pair_precision``, ``resolution.lattice_jitter``, ``resolution.lattice_seed`` and
     the scene ``physics`` fields of ``physics``; missing keys take the paper's values, or the
     scene's defaults)."""
     geometry = _merge(PAPER_GEOMETRY, config.get("geometry"))
@@ -290,7 +290,8 @@ def breakwater_from_config(config: dict, d: float, H: float, **overrides) -> Sce
     kwargs = dict(geometry)
     kwargs["end_time"] = resolution.get("end_time", 40.0)
     numerics = {k: resolution[k] for k in ("integrator", "cfl", "verlet_euler_every",
-                                           "verlet_lagged_damping", "pair_precision")
+                                           "verlet_lagged_damping", "pair_precision",
+                                           "lattice_jitter", "lattice_seed")
                 if k in resolution}
     if numerics:
         kwargs["numerics"] = numerics
