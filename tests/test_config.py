@@ -3,7 +3,6 @@ import copy
 import math
 
 import numpy as np
-
 import pytest
 import yaml
 from snakemake.exceptions import WorkflowError
