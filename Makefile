@@ -49,7 +49,8 @@ validate: $(STAMP)
 	$(BIN)/python validation/face_probes.py --run --jobs 2; h=$$?; \
 	$(BIN)/python validation/standing_wave.py --run --jobs 2; i=$$?; \
 	$(BIN)/python validation/still_tank_spread.py --run --jobs 2; j=$$?; \
-	exit $$((a || b || c || d || e || f || g || h || i || j))
+	$(BIN)/python validation/rearrangement_fronts.py --dx 0.025; k=$$?; \
+	exit $$((a || b || c || d || e || f || g || h || i || j || k))
 
 clean:
 	rm -rf results/study results/cases results/tables results/figures results/logs .snakemake
