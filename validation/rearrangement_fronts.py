@@ -13,6 +13,7 @@ flume (validation/README.md, "The lattice's rearrangement fronts").
 
 Usage: python validation/rearrangement_fronts.py [--dx 0.025] [--jitter 0 0.02]
                                                  [--end-time 8.94] [--no-absorption]
+                                                 [--physics KEY=VALUE ...]
                                                  [--threads N] [--out validation/out/fronts]
 Writes jitter<J>/scene.yaml and forces.nc, fronts.csv, summary.json and fronts.png (and .pdf).
 """
@@ -30,7 +31,7 @@ import xarray as xr
 from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.scene.breakwater import flat_flume
-from sphflume.validation.waves import harmonic_amplitudes, run_flume
+from sphflume.validation.waves import harmonic_amplitudes, key_values, run_flume
 
 DEPTH, PERIOD, LENGTH = 0.326, 1.3, 8.225
 GAUGES = np.round(np.arange(0.3, 8.1 + 1e-9, 0.2), 6)
@@ -62,9 +63,13 @@ def main(argv=None) -> int:
     ap.add_argument("--jitter", type=float, nargs="+", default=[0.0, 0.02])
     ap.add_argument("--end-time", type=float, default=8.94)
     ap.add_argument("--no-absorption", action="store_true")
+    ap.add_argument("--physics", action="append", default=[], metavar="KEY=VALUE",
+                    help="a physics field of the scene (YAML value), e.g. settle_time=2; "
+                         "repeatable")
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/fronts"))
     args = ap.parse_args(argv)
+    physics = key_values(ap, "--physics", args.physics)
     if args.end_time <= 2.0 * PERIOD + 1.0:
         ap.error(f"--end-time: {args.end_time:g} s leaves no two periods after 1 s "
                  f"(allowed: > {2.0 * PERIOD + 1.0:g})")
@@ -77,7 +82,8 @@ def main(argv=None) -> int:
         scene = flat_flume(DEPTH, 1e-6, PERIOD, args.dx, length=LENGTH, end_time=args.end_time,
                            absorption=not args.no_absorption,
                            drift_correction=not args.no_absorption, gauge_x=GAUGES.tolist(),
-                           numerics={"lattice_jitter": jitter}, warn=False)
+                           numerics={"lattice_jitter": jitter}, physics=physics or None,
+                           warn=False)
         path = write_scene(scene, run_dir / "scene.yaml")
         _, result, wall = run_flume(path, run_dir / "forces.nc", args.threads,
                                     label=f"jitter {jitter:g} dx: ")
@@ -93,7 +99,7 @@ def main(argv=None) -> int:
     table.to_csv(args.out / "fronts.csv", index=False, float_format="%.5g")
     summary = {"dx_m": args.dx, "depth_m": DEPTH, "flume_length_m": LENGTH,
                "period_s": PERIOD, "absorption": not args.no_absorption,
-               "end_time_s": args.end_time, "runs": rows}
+               "end_time_s": args.end_time, "physics": physics, "runs": rows}
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
     fig, axes = style.figure(1, len(rows), height=4.2, width=4.6 * len(rows), squeeze=False,
