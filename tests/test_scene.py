@@ -227,6 +227,9 @@ def test_lattice_jitter_must_leave_the_wall_clearance():
                                          "wall_clearance": 0.1}))
     assert "numerics.lattice_jitter: 0.1" in text and "wall_clearance = 0.1" in text
     assert "allowed: lattice_jitter < wall_clearance / sqrt(2) = 0.0707" in text
+    assert "allowed: lattice_jitter < wall_clearance / sqrt(2) = 0)" in errors_of(
+        tank_dict(numerics={"dx": 0.02, "lattice_jitter": 0.01, "wall_clearance": 0.0}))
+    scene_from_dict(tank_dict(numerics={"dx": 0.02, "wall_clearance": 0.0}), warn=False)
     assert "numerics.lattice_jitter: 0.3 is out of range" in errors_of(
         tank_dict(numerics={"dx": 0.02, "lattice_jitter": 0.3}))
 

@@ -180,15 +180,14 @@ class FluidParticles(NamedTuple):
 def jitter_positions(x, z, dx, jitter, seed=0):
     """Positions moved by independent uniform offsets in [-jitter dx, +jitter dx] in x and z.
 
-    A square lattice is a metastable arrangement for the SPH pressure force: a perturbation
-    makes it rearrange into a denser, disordered packing. Left unperturbed the rearrangement
-    starts only where a wall breaks the lattice's symmetry and runs into the fluid as a front
-    (0.7 m/s at dx = 25 mm in a 0.326 m deep flume), whose packing change raises the level
-    behind it and radiates surface waves from every wall: in a still flume 2-3 mm high at
-    dx = 25 mm, and in a regular-wave flume a wave travelling back from the end wall of 5 %
-    of the incident one. A jitter of a few per cent of dx seeds the rearrangement everywhere at
-    once (validation/README.md, "The lattice's rearrangement fronts"). ``jitter`` = 0 returns
-    the positions unchanged (the same arrays); ``seed`` makes the offsets reproducible.
+    A square lattice is in equilibrium under the SPH pressure force but not stable: perturbed,
+    it rearranges into a disordered packing. Left unperturbed the rearrangement starts only
+    where a wall breaks the lattice's symmetry and runs into the fluid as a front (about
+    0.7 m/s at dx = 25 mm in a 0.326 m deep flume), whose packing change moves the level behind
+    it and radiates surface waves from every wall: 2-3 mm high in a still flume at dx = 25 mm.
+    A jitter of a few per cent of dx seeds the rearrangement everywhere at once
+    (validation/README.md, "The lattice's rearrangement fronts"). ``jitter`` = 0 returns the
+    positions unchanged (the same arrays); ``seed`` makes the offsets reproducible.
     """
     if jitter <= 0.0:
         return x, z
