@@ -33,6 +33,13 @@ def test_front_metrics_on_a_known_record(script):
     assert m["rms_elevation_mm"] == pytest.approx(1e3 * amplitude.mean() / np.sqrt(2), rel=0.02)
 
 
+def test_the_end_wall_lies_on_the_lattice(script):
+    for dx in (0.025, 0.02, 0.015, 0.012):
+        cells = script.flume_length(dx) / dx
+        assert cells == pytest.approx(round(cells), abs=1e-9)
+        assert abs(script.flume_length(dx) - script.LENGTH) <= dx / 2
+
+
 def test_too_short_a_run_is_refused(script, capsys):
     with pytest.raises(SystemExit):
         script.main(["--end-time", "3.0"])

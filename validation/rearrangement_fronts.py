@@ -1,7 +1,7 @@
 """Surface waves that a still flume makes by itself: the lattice's rearrangement fronts.
 
-A flat flume (h = 0.326 m, 8.225 m long: the regular-wave check's flume with gauges to 4.1 m)
-in still water, the paddle at rest with its active absorption on (``--no-absorption``: held
+A flat flume (h = 0.326 m, 8.225 m long rounded to a multiple of dx: the regular-wave check's
+flume with gauges to 4.1 m) in still water, the paddle at rest with its active absorption on (``--no-absorption``: held
 still), gauges every 0.2 m over the whole length. Each ``--jitter`` value is one run with
 ``numerics.lattice_jitter`` set to it (0: the plain square lattice). Reported per run: the
 elevation's amplitude at the regular-wave check's frequency (T = 1.3 s) over the last two
@@ -36,6 +36,13 @@ from sphflume.validation.waves import harmonic_amplitudes, key_values, run_flume
 DEPTH, PERIOD, LENGTH = 0.326, 1.3, 8.225
 GAUGES = np.round(np.arange(0.3, 8.1 + 1e-9, 0.2), 6)
 NEAR_GAUGES = (0.5, 4.1)  # the regular-wave check's gauges
+
+
+def flume_length(dx):
+    """LENGTH rounded to a multiple of dx, so that the end wall lies on a lattice cell boundary
+    as the paddle does (the checks' flumes are sized so too): a wall a quarter dx off the lattice
+    starts a wave of its own (10 mm at dx = 20 mm, 1.2 s, with 8.225 m)."""
+    return round(LENGTH / dx) * dx
 
 
 def front_metrics(t, x, eta, level, period=PERIOD, first_wave_time=1.2):
@@ -79,7 +86,8 @@ def main(argv=None) -> int:
     rows, records = [], {}
     for jitter in args.jitter:
         run_dir = args.out / f"jitter{jitter:g}"
-        scene = flat_flume(DEPTH, 1e-6, PERIOD, args.dx, length=LENGTH, end_time=args.end_time,
+        scene = flat_flume(DEPTH, 1e-6, PERIOD, args.dx, length=flume_length(args.dx),
+                           end_time=args.end_time,
                            absorption=not args.no_absorption,
                            drift_correction=not args.no_absorption, gauge_x=GAUGES.tolist(),
                            numerics={"lattice_jitter": jitter}, physics=physics or None,
@@ -97,7 +105,7 @@ def main(argv=None) -> int:
         print(", ".join(f"{k} {v:.4g}" for k, v in row.items()), flush=True)
     table = pd.DataFrame(rows)
     table.to_csv(args.out / "fronts.csv", index=False, float_format="%.5g")
-    summary = {"dx_m": args.dx, "depth_m": DEPTH, "flume_length_m": LENGTH,
+    summary = {"dx_m": args.dx, "depth_m": DEPTH, "flume_length_m": flume_length(args.dx),
                "period_s": PERIOD, "absorption": not args.no_absorption,
                "end_time_s": args.end_time, "physics": physics, "runs": rows}
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
