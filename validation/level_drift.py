@@ -48,7 +48,7 @@ from sphflume.scene import write_scene
 from sphflume.scene.breakwater import composite_breakwater
 from sphflume.sph.kernel import SUPPORT
 from sphflume.validation.level import bed_row_fill, flume_mean_level, interior, summation_density
-from sphflume.validation.waves import key_values, run_flume
+from sphflume.validation.waves import add_field_argument, key_values, run_flume
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.08, 1.3
 LEVEL_X = (0.3, 4.3)          # columns for the flume-mean level (paddle face to the berm's end)
@@ -187,11 +187,10 @@ def main(argv=None) -> int:
     ap.add_argument("--delta", type=float, nargs="+", default=[0.1, 0.02, 0.0])
     ap.add_argument("--forms", nargs="+", choices=FORMS, default=list(FORMS),
                     help="density diffusion forms (physics.density_diffusion_form)")
-    ap.add_argument("--numerics", action="append", default=[], metavar="KEY=VALUE",
-                    help="a numerics field of the scene (replaces the fast defaults)")
-    ap.add_argument("--physics", action="append", default=[], metavar="KEY=VALUE",
-                    help="a physics field of the scene besides density_diffusion (e.g. "
-                         "density_diffusion_form=renormalized)")
+    add_field_argument(ap, "numerics", "a numerics field of the scene (replaces the fast "
+                                       "defaults)")
+    add_field_argument(ap, "physics", "a physics field of the scene besides density_diffusion "
+                                      "(e.g. density_diffusion_form=renormalized)")
     ap.add_argument("--fit-from", type=float, default=5.0,
                     help="start of the level-rate fit, s (after the lattice's first relaxation)")
     ap.add_argument("--threads", type=int, default=1)

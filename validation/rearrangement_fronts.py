@@ -31,7 +31,8 @@ import xarray as xr
 from sphflume.plots import style
 from sphflume.scene import write_scene
 from sphflume.scene.breakwater import flat_flume
-from sphflume.validation.waves import harmonic_amplitudes, key_values, run_flume
+from sphflume.validation.waves import (add_field_argument, harmonic_amplitudes, key_values,
+                                       run_flume)
 
 DEPTH, PERIOD, LENGTH = 0.326, 1.3, 8.225
 GAUGES = np.round(np.arange(0.3, 8.1 + 1e-9, 0.2), 6)
@@ -70,9 +71,8 @@ def main(argv=None) -> int:
     ap.add_argument("--jitter", type=float, nargs="+", default=[0.0, 0.02])
     ap.add_argument("--end-time", type=float, default=8.94)
     ap.add_argument("--no-absorption", action="store_true")
-    ap.add_argument("--physics", action="append", default=[], metavar="KEY=VALUE",
-                    help="a physics field of the scene (YAML value), e.g. settle_time=2; "
-                         "repeatable")
+    add_field_argument(ap, "physics", "a physics field of the scene (YAML value), e.g. "
+                                      "settle_time=2; repeatable")
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/fronts"))
     args = ap.parse_args(argv)

@@ -36,7 +36,7 @@ import xarray as xr
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import (add_margin_argument, clean_window, harmonic_amplitudes,
+from sphflume.validation.waves import (add_field_argument, add_margin_argument, clean_window, harmonic_amplitudes,
                                        harmonic_flume, key_values, reflection_margin,
                                        run_flume, wavelength_band)
 from sphflume.waves.dispersion import wavenumber
@@ -60,11 +60,10 @@ def main(argv=None) -> int:
     ap.add_argument("--delta", type=float, default=None)
     ap.add_argument("--surface-correction", action="store_true",
                     help="kernel gradient correction at the free surface too (the former model)")
-    ap.add_argument("--physics", action="append", default=[], metavar="KEY=VALUE",
-                    help="any other physics field of the scene (YAML value), e.g. sps=false; "
-                         "repeatable")
-    ap.add_argument("--numerics", action="append", default=[], metavar="KEY=VALUE",
-                    help="a numerics field of the scene (YAML value), e.g. cfl=0.4; repeatable")
+    add_field_argument(ap, "physics", "any other physics field of the scene (YAML value), "
+                                      "e.g. sps=false; repeatable")
+    add_field_argument(ap, "numerics", "a numerics field of the scene (YAML value), e.g. "
+                                       "cfl=0.4; repeatable")
     ap.add_argument("--period", type=float, default=PERIOD, help="wave period T (s)")
     ap.add_argument("--height", type=float, default=HEIGHT, help="target wave height H (m)")
     ap.add_argument("--gauges-to", type=float, default=2.5, metavar="X",

@@ -39,7 +39,7 @@ import xarray as xr
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import (add_margin_argument, beat_modulation, bound_and_free,
+from sphflume.validation.waves import (add_field_argument, add_margin_argument, beat_modulation, bound_and_free,
                                        clean_window, harmonic_amplitudes, harmonic_flume,
                                        key_values, modulation, reflection_margin, run_flume,
                                        second_harmonic_wavenumbers)
@@ -79,11 +79,9 @@ def main(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/second_order"))
     add_margin_argument(ap)
-    ap.add_argument("--numerics", action="append", default=[], metavar="KEY=VALUE",
-                    help="a numerics field of the scene (YAML value), e.g. lattice_jitter=0.02; "
-                         "repeatable")
-    ap.add_argument("--physics", action="append", default=[], metavar="KEY=VALUE",
-                    help="a physics field of the scene (YAML value); repeatable")
+    add_field_argument(ap, "numerics", "a numerics field of the scene (YAML value), e.g. "
+                                       "lattice_jitter=0.02; repeatable")
+    add_field_argument(ap, "physics", "a physics field of the scene (YAML value); repeatable")
     args = ap.parse_args(argv)
     numerics = key_values(ap, "--numerics", args.numerics)
     physics = key_values(ap, "--physics", args.physics)

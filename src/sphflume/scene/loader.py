@@ -343,10 +343,10 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
     raw_fluid = data["fluid"]
     domain = (_build(Box, data["domain"]) if data.get("domain") is not None
               else _default_domain(walls + block_walls, raw_fluid, paddle_raw, h))
-    if numerics.lattice_jitter > 0.0 and (numerics.lattice_jitter * math.sqrt(2.0)
-                                          >= numerics.wall_clearance):
+    jitter_reach = numerics.lattice_jitter * math.sqrt(2.0)  # a node's largest move, in dx
+    if numerics.lattice_jitter > 0.0 and jitter_reach >= numerics.wall_clearance:
         errors.append(f"numerics.lattice_jitter: {numerics.lattice_jitter:g} moves a node up to "
-                      f"{numerics.lattice_jitter * math.sqrt(2.0):.3g} dx, not less than "
+                      f"{jitter_reach:.3g} dx, not less than "
                       f"numerics.wall_clearance = {numerics.wall_clearance:g} dx, so a particle "
                       f"could start on or behind a wall (allowed: lattice_jitter < "
                       f"wall_clearance / sqrt(2) = {numerics.wall_clearance / math.sqrt(2.0):.3g})")

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sphflume.probes.measure import carried_pressure
+from sphflume.scene.lattice import jitter_positions
 from sphflume.sph.boundary import polyline_wall
 from sphflume.sph.eos import hydrostatic_density
 from sphflume.sph.solver import Solver, SolverParams, interpolate
@@ -42,8 +43,6 @@ def still_tank(width=1.0, depth=0.4, dx=0.02, lattice_jitter=0.0, lattice_seed=0
     particle row (depth - dx/2), which is where the SPH free surface sits. ``lattice_jitter``
     (fraction of dx) moves the lattice's nodes as a scene's ``numerics.lattice_jitter`` does
     (:func:`sphflume.scene.lattice.jitter_positions`); ``params`` are SolverParams fields."""
-    from sphflume.scene.lattice import jitter_positions
-
     x, z = square_lattice(0.0, width, 0.0, depth, dx)
     x, z = jitter_positions(x, z, dx, lattice_jitter, lattice_seed)
     prm = SolverParams(dx=dx, still_water_depth=depth, still_water_level=depth, **params)

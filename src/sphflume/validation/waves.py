@@ -35,8 +35,8 @@ from sphflume.waves.dispersion import wavenumber
 from sphflume.waves.linear import group_velocity
 from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS
 
-__all__ = ["run_flume", "key_values", "harmonic_amplitudes", "bound_and_free", "beat_modulation",
-           "modulation", "clean_window", "wavelength_band", "coupling_flume", "harmonic_flume",
+__all__ = ["run_flume", "add_field_argument", "key_values", "harmonic_amplitudes",
+           "bound_and_free", "beat_modulation", "modulation", "clean_window", "wavelength_band", "coupling_flume", "harmonic_flume",
            "second_harmonic_wavenumbers", "reflection_margin", "progressive_amplitude_at",
            "add_margin_argument"]
 
@@ -194,6 +194,13 @@ def add_margin_argument(parser, default: float = 3.0) -> None:
                         help="longest periods (beyond half the ramp) by which the end-wall "
                              "reflection comes back after the window (0: the front at c_g "
                              "just at the window's end, as before 2026-12-24)")
+
+
+def add_field_argument(parser, section: str, help_text: str) -> None:
+    """The validation scripts' repeatable ``--numerics`` / ``--physics KEY=VALUE`` option (a
+    field of that scene section; read with :func:`key_values`)."""
+    parser.add_argument(f"--{section}", action="append", default=[], metavar="KEY=VALUE",
+                        help=help_text)
 
 
 def key_values(parser, option: str, items) -> dict:
