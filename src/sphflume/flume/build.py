@@ -43,6 +43,7 @@ def solver_params(scene, max_escaped: int | None = None) -> SolverParams:
         particle_shifting=phy.particle_shifting,
         shepard_every=phy.shepard_every, shepard_region=box_bounds(scene.shepard_region),
         sps_region=box_bounds(phy.sps_region),
+        sponges=tuple((z.x_start, z.x_end, z.strength, z.power) for z in scene.sponges),
         wall_ghost_terms=not classic,
         wall_corner_terms=phy.wall_model == "consistent_corners",
         ghost_row_sum=phy.ghost_row_sum,

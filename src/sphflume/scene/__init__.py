@@ -10,6 +10,7 @@ Typical use (solver side)::
     paddle = scene.make_paddle()             # PistonPaddle or None; paddle face: scene.paddle.face(d)
     scene.gauges, scene.probes, scene.force_panels, scene.shepard_mask(x, z)
     scene.blocks                             # fixed blocks: .wall(), .probe_layout(), .wetted
+    scene.sponges                            # damping zones: .damping_rate(x)
 
 docs/scene.md describes every field.
 """
@@ -19,12 +20,12 @@ from sphflume.scene.loader import (
 )
 from sphflume.scene.model import (
     Block, Box, FluidFill, FluidRectangle, ForcePanel, Gauge, Numerics, OpenBox, Paddle, Physics,
-    Probe, Run, Scene, SnapshotWindow, Wall, Wave,
+    Probe, Run, Scene, SnapshotWindow, Sponge, Wall, Wave,
 )
 
 __all__ = [
     "SceneError", "SceneWarning", "dump_scene", "load_scene", "scene_from_dict", "scene_schema",
     "scene_to_dict", "write_scene", "Block", "Box", "FluidFill", "FluidRectangle", "ForcePanel", "Gauge",
-    "Numerics", "OpenBox", "Paddle", "Physics", "Probe", "Run", "Scene", "SnapshotWindow", "Wall",
-    "Wave",
+    "Numerics", "OpenBox", "Paddle", "Physics", "Probe", "Run", "Scene", "SnapshotWindow",
+    "Sponge", "Wall", "Wave",
 ]

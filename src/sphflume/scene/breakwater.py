@@ -318,6 +318,7 @@ def flat_flume(
     physics: dict | None = None,
     run: dict | None = None,
     wave: dict | None = None,
+    sponges: list[dict] | None = None,
     base_dir=None,
     warn: bool = True,
 ) -> Scene:
@@ -330,7 +331,9 @@ def flat_flume(
     ``{"type": "series", "file": ..., "x_coupling": ...}``, which drops H and T from the wave;
     H and T still size the flume, the bed behind the paddle, the default gauges and the ramp
     and drift times 2 T and DEFAULT_DRIFT_PERIODS T), and
-    ``base_dir`` is where a relative series file is read from.
+    ``base_dir`` is where a relative series file is read from. ``sponges``: the scene's damping
+    zones (``{"x_start": ..., "x_end": ..., "strength": ...}``; docs/scene.md), e.g. one that
+    ramps up over the last wavelength before the end wall.
     """
     _require_positive("flat_flume", depth=depth, H=H, T=T, dx=dx,
                       **({} if length is None else {"length": length}))
@@ -366,6 +369,8 @@ def flat_flume(
         "gauges": [{"name": f"g{n}", "x": x} for n, x in enumerate(gauge_x)],
         "run": _merge({"end_time": end_time}, run),
     }
+    if sponges:
+        scene["sponges"] = [dict(z) for z in sponges]
     if wave:
         scene["paddle"]["wave"] = _merge(scene["paddle"]["wave"], wave)
         if wave.get("type") == "series":

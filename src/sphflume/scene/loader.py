@@ -28,7 +28,7 @@ from sphflume.scene import geometry
 from sphflume.schema import InputError, schema_errors, short_repr
 from sphflume.scene.model import (
     BLOCK_FACES, Block, Box, FluidFill, FluidRectangle, ForcePanel, Gauge, Numerics, OpenBox, Paddle, Physics,
-    Probe, Refinement, Run, Scene, SnapshotWindow, Wall, Wave, WaveComponents,
+    Probe, Refinement, Run, Scene, SnapshotWindow, Sponge, Wall, Wave, WaveComponents,
 )
 
 __all__ = [
@@ -455,6 +455,8 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
         _note_coarse_rows_at_panels(panels, water_level, dx, notes)
 
     shepard = _resolve_open_box("shepard_region", data.get("shepard_region"), errors)
+    sponges = _resolve_sponges(data.get("sponges", []), domain, paddle,
+                               (*gauges, *probes, *panels), errors, notes)
 
     run = _resolve_run(data["run"], errors)
 
@@ -465,6 +467,7 @@ def scene_from_dict(data, source: str = "scene", warn: bool = True,
         water_level=water_level, numerics=numerics, physics=physics, domain=domain,
         walls=walls, fluid=tuple(fluid), run=run, paddle=paddle, gauges=gauges, probes=probes,
         force_panels=panels, shepard_region=shepard, blocks=blocks, refinement=refinement,
+        sponges=sponges,
     )
     # every region must produce particles
     from sphflume.scene.lattice import scene_fluid_particles
@@ -934,6 +937,49 @@ def _probe_spacing(raw_spacing, dx: float, where: str, errors) -> float | None:
     return spacing
 
 
+# --- sponges --------------------------------------------------------------------------------
+def _resolve_sponges(raw_sponges, domain, paddle, measurements, errors, notes):
+    """Damping zones: finite bounds inside the domain's x range, a ramp of non-zero length,
+    not over the paddle (it would absorb the waves as they are made); a note for each gauge,
+    probe or force panel in a zone (it reads damped water)."""
+    sponges = []
+    for n, (raw, name) in enumerate(zip(raw_sponges, _names(raw_sponges, "sponge"))):
+        where = f"sponges[{n}] ({name})"
+        sponge = Sponge(name=name, x_start=float(raw["x_start"]), x_end=float(raw["x_end"]),
+                        strength=float(raw["strength"]), power=float(raw.get("power", 2.0)))
+        bad = [f for f in ("x_start", "x_end", "strength", "power")
+               if not math.isfinite(getattr(sponge, f))]
+        if bad:
+            errors.append(f"{where}.{bad[0]}: {getattr(sponge, bad[0])!r} is not a finite "
+                          f"number (allowed: finite)")
+            continue
+        if sponge.x_start == sponge.x_end:
+            errors.append(f"{where}: x_start = x_end = {sponge.x_start:g} m (allowed: x_start != "
+                          f"x_end; the damping ramps up from x_start to x_end)")
+            continue
+        for key in ("x_start", "x_end"):
+            value = getattr(sponge, key)
+            if not domain.x_min <= value <= domain.x_max:
+                errors.append(f"{where}.{key}: {value:g} m lies outside the domain's x range "
+                              f"{domain.x_min:g}..{domain.x_max:g} m (allowed: inside it)")
+        if paddle is not None and sponge.covers(paddle.x0):
+            errors.append(f"{where}: the paddle (x0 = {paddle.x0:g} m) lies in the zone from "
+                          f"x_start = {sponge.x_start:g} m towards x_end = {sponge.x_end:g} m, "
+                          f"which would damp the waves as they are made (allowed: a zone that "
+                          f"starts beyond the paddle)")
+        for item in measurements:
+            xs = [item.x] if hasattr(item, "x") else [item.start[0], item.end[0]]
+            inside = [x for x in xs if sponge.covers(x)]
+            if inside:
+                kind = {"ForcePanel": "force panel"}.get(type(item).__name__,
+                                                         type(item).__name__.lower())
+                notes.append(f"{where}: {kind} {item.name!r} at x = {inside[0]:g} m lies in "
+                             f"the zone: it reads damped water")
+        sponges.append(sponge)
+    _unique([s.name for s in sponges], "sponges", errors)
+    return tuple(sponges)
+
+
 # --- blocks ---------------------------------------------------------------------------------
 def _resolve_blocks(raw_blocks, dx, h, errors, notes) -> tuple[Block, ...]:
     """Blocks from the file: names, sides at least dx, probe spacing and offset (the faces'
@@ -1229,6 +1275,9 @@ def scene_to_dict(scene: Scene) -> dict:
                           "spacing": b.spacing, "offset": b.offset} for b in scene.blocks]
     if scene.shepard_region is not None:
         out["shepard_region"] = _open_box_dict(scene.shepard_region)
+    if scene.sponges:  # written only when there are sponges (other scenes dump as before)
+        out["sponges"] = [{"name": z.name, "x_start": z.x_start, "x_end": z.x_end,
+                           "strength": z.strength, "power": z.power} for z in scene.sponges]
     if scene.refinement is not None:  # absent (not null) without one: old scenes dump as before
         out["refinement"] = {"split_time": scene.refinement.split_time,
                              "daughters": scene.refinement.daughters,

@@ -501,6 +501,39 @@ class Run:
 
 
 @dataclass(frozen=True)
+class Sponge:
+    """A damping zone (sponge layer) that absorbs the waves reaching it.
+
+    Inside the zone the fluid's velocity is damped as by a force -rho beta(x) v per unit volume
+    (Carmigniani & Violeau 2018, Ocean Engineering 163, 169-182: sponge layers with power
+    functions), beta(x) = ``strength`` * s^``power``, s = (x - x_start) / (x_end - x_start)
+    clipped to [0, 1]: 0 at ``x_start``, the full ``strength`` (1/s) at ``x_end`` and beyond it.
+    ``x_end`` > ``x_start`` for a zone at the flume's far end, < for one towards smaller x.
+    """
+
+    name: str
+    x_start: float
+    x_end: float
+    strength: float
+    power: float = 2.0
+
+    @property
+    def length(self) -> float:
+        return abs(self.x_end - self.x_start)
+
+    def damping_rate(self, x) -> np.ndarray:
+        """beta(x) (1/s) at ``x`` (m): strength * s^power (the solver's sponge_damping)."""
+        s = np.clip((np.asarray(x, dtype=float) - self.x_start) / (self.x_end - self.x_start),
+                    0.0, 1.0)
+        return self.strength * s ** self.power
+
+    def covers(self, x) -> np.ndarray | bool:
+        """True where beta(x) > 0: past x_start towards x_end."""
+        inside = (np.asarray(x, dtype=float) - self.x_start) * (self.x_end - self.x_start) > 0.0
+        return bool(inside) if inside.ndim == 0 else inside
+
+
+@dataclass(frozen=True)
 class Refinement:
     """Particle splitting during the run (Neves et al. 2013; Didier et al., section 2.3).
 
@@ -562,6 +595,7 @@ class Scene:
     shepard_region: OpenBox | None = None
     blocks: tuple[Block, ...] = ()
     refinement: Refinement | None = None
+    sponges: tuple[Sponge, ...] = ()
     # non-fatal findings of the loader's cross-field checks (also issued as SceneWarning)
     warnings: tuple[str, ...] = field(default=(), compare=False)
 

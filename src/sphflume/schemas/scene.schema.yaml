@@ -157,6 +157,14 @@ properties:
     default: []
     description: fixed rectangular blocks (armour units) whose force is recorded
     items: {type: object, $ref: "#/$defs/block"}
+  sponges:
+    type: array
+    default: []
+    description: >
+      damping zones that absorb the waves reaching them: the velocity is damped at the rate
+      beta(x) = strength * s^power, s from 0 at x_start to 1 at x_end (Carmigniani & Violeau
+      2018; docs/scene.md "sponges")
+    items: {type: object, $ref: "#/$defs/sponge"}
   shepard_region:
     description: the Shepard filter acts only on fluid particles inside this box (null = everywhere)
     type: [object, "null"]
@@ -392,6 +400,24 @@ $defs:
         minimum: 0
         default: null
         description: "distance of the probes from the wall into the fluid, m (null = dx)"
+  sponge:
+    type: object
+    additionalProperties: false
+    required: [x_start, x_end, strength]
+    properties:
+      name: {type: string, description: "unique name (default sponge0, sponge1, ...)"}
+      x_start: {type: number, description: "where the damping begins (rate 0), m"}
+      x_end: {type: number, description: "where it reaches its full strength (and stays beyond), m; > x_start for a zone at the far end, < x_start for one towards smaller x"}
+      strength:
+        type: number
+        exclusiveMinimum: 0
+        description: "largest damping rate beta (1/s): the velocity decays as exp(-beta t) there"
+      power:
+        type: number
+        minimum: 0
+        maximum: 8
+        default: 2.0
+        description: "exponent of the ramp s^power from x_start to x_end (0: the full strength over the whole zone)"
   block:
     type: object
     additionalProperties: false

@@ -115,3 +115,29 @@ def state_flags(n, x, z, u, w, rho, lo, hi):
                 and math.isfinite(w[i]) and math.isfinite(r) and r > 0.0):
             bad += 1
     return outside, bad
+
+
+@njit(cache=True, parallel=True)
+def sponge_damping(n, x, u, w, u_previous, w_previous, zones, dt):
+    """Damping zones (sponge layers): dv/dt = -beta(x) v integrated exactly over the step,
+    v <- v exp(-beta(x) dt), after the step's update (Carmigniani & Violeau 2018, Ocean
+    Engineering 163, 169-182: the damping force -rho beta u of a sponge layer).
+
+    ``zones`` (k, 4): x_start, x_end, strength beta_max (1/s), power p per zone; in each
+    beta = beta_max s^p with s = (x - x_start) / (x_end - x_start) clipped to [0, 1], and the
+    rates of overlapping zones add. Verlet's v_{n-1} (``u_previous``, ``w_previous``) is damped
+    with v_n, so that the leapfrog's odd and even steps decay alike (as Solver.settle does).
+    """
+    k = zones.shape[0]
+    for i in prange(n):
+        rate = 0.0
+        for j in range(k):
+            s = (x[i] - zones[j, 0]) / (zones[j, 1] - zones[j, 0])
+            if s > 0.0:
+                rate += zones[j, 2] * min(s, 1.0) ** zones[j, 3]
+        if rate > 0.0:
+            f = math.exp(-rate * dt)
+            u[i] *= f
+            w[i] *= f
+            u_previous[i] *= f
+            w_previous[i] *= f

@@ -97,6 +97,9 @@ class SolverParams:
     #: (x_lo, x_hi, z_lo, z_hi) of the box where the SPS stress acts (sps_cells); infinite
     #: bounds: everywhere (the paper). Outside it tau = 0 and its pair terms are not computed
     sps_region: tuple[float, float, float, float] = (-math.inf, math.inf, -math.inf, math.inf)
+    #: damping zones (sponge layers), each (x_start, x_end, strength 1/s, power):
+    #: integrator.sponge_damping; () none
+    sponges: tuple[tuple[float, float, float, float], ...] = ()
     max_escaped: int = 0                #: escapes tolerated before the run stops (-1: any number)
     #: particles above the domain fly on (the neighbour search takes them in its top row of
     #: cells) instead of escaping: splashes and jets come back down; through the sides and the
@@ -280,6 +283,13 @@ class Solver:
         self.dt_previous = 0.0  # Verlet: the last step taken (s), for dt_{n-1} + dt_n
         if params.particle_shifting < 0.0:
             raise ValueError(f"particle_shifting must be >= 0, got {params.particle_shifting!r}")
+        self._sponges = np.array(params.sponges, dtype=np.float64).reshape(-1, 4)
+        for zone in self._sponges:
+            if not (np.all(np.isfinite(zone)) and zone[0] != zone[1] and zone[2] > 0.0
+                    and zone[3] >= 0.0):
+                raise ValueError(f"sponges: zone {tuple(float(v) for v in zone)} (x_start, "
+                                 f"x_end, strength, power) needs finite values, x_start != "
+                                 f"x_end, strength > 0 and power >= 0")
         corners = params.wall_ghost_terms and params.wall_corner_terms
         self._wall_ghost_weight = (walls.ghost_weight.astype(np.float64) if params.wall_ghost_terms
                                    else np.zeros(walls.size))
@@ -577,6 +587,9 @@ class Solver:
             equations.shift_particles(n, self.x, self.z, self.gamma_x, self.gamma_z,
                                       self._near_wall, prm.particle_shifting * h * h,
                                       self._shift_surface_limit, SHIFT_MAX_H * h)
+        if self._sponges.shape[0]:
+            integrator.sponge_damping(n, self.x, self.u, self.w, self.u_previous,
+                                      self.w_previous, self._sponges, dt)
         self.time += dt
         self.step_count += 1
         self._set_walls(self.time)
