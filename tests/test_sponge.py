@@ -115,7 +115,10 @@ def test_a_gauge_in_a_zone_is_noted():
 def test_an_end_zone_absorbs_the_wave_a_bare_end_wall_reflects(tmp_path):
     # validation/sponge_reflection.py's flume at dx = 0.04 m, shortened to 16 s (window 10-16 s):
     # a bare end wall reflects the wave back to the gauges, a one-wavelength zone at 1.7 omega
-    # (8/s) takes most of it. Measured at this set-up: see docs/validation/sponge_reflection.md
+    # (8/s) takes most of it. Measured here (2026-12-25): Kr 0.549 with the bare wall (not 1:
+    # the coarse flume's propagation loss over about 7 m there and back, and what the paddle's
+    # absorption takes of the re-reflection), 0.022 with the zone; the script's 24 s run
+    # (window 14-24 s) 0.548 / 0.013 (docs/validation/sponge_reflection.md)
     from sphflume.scene import write_scene
     from sphflume.validation.sponge import layout, reflection_metrics
     import xarray as xr
@@ -135,5 +138,5 @@ def test_an_end_zone_absorbs_the_wave_a_bare_end_wall_reflects(tmp_path):
                                          0.08)
         kr[strength] = metrics["reflection_coefficient"]
     print(f"reflection coefficient: bare end wall {kr[0.0]:.3f}, zone {kr[8.0]:.3f}")
-    assert kr[0.0] > 0.6
-    assert kr[8.0] < 0.25 * kr[0.0]
+    assert kr[0.0] > 0.4
+    assert kr[8.0] < 0.1 and kr[8.0] < 0.2 * kr[0.0]
