@@ -36,6 +36,30 @@ from sphflume.validation.sponge import DEPTH, PERIOD, layout, reflection_metrics
 from sphflume.validation.waves import run_flume
 
 
+def plot_reflection(table: pd.DataFrame, stem, dx: float, height: float, power: float):
+    """Kr against the strength over omega, one line per zone length, the bare end wall's Kr
+    dashed; written as ``stem``.png and .pdf."""
+    fig, ax = style.figure(1, 1, height=3.8, width=5.6)
+    omega = 2.0 * np.pi / PERIOD
+    for zone, group in table.groupby("zone_wavelengths"):
+        damped = group[group.strength_per_s > 0]
+        ax.plot(damped.strength_per_s / omega, damped.reflection_coefficient, "o-",
+                label=f"zone {zone:g} wavelength{'s' if zone != 1 else ''}")
+        bare = group[group.strength_per_s == 0]
+        if len(bare):
+            ax.axhline(float(bare.reflection_coefficient.iloc[0]), ls="--", lw=0.8,
+                       color=ax.lines[-1].get_color(), label=f"bare end wall ({zone:g} L flume)")
+    ax.set_xscale("log")
+    ax.set_xlabel(r"strength $\beta_{max}/\omega$")
+    ax.set_ylabel(r"reflection coefficient $K_r = H_R/H_I$")
+    ax.set_ylim(bottom=0.0)
+    ax.legend(fontsize=8)
+    ax.set_title(f"Sponge at the end of a flat flume: h = {DEPTH:g} m, H = {height:g} m, "
+                 f"T = {PERIOD:g} s, dx = {dx * 1e3:g} mm, s^{power:g} ramp",
+                 fontsize=9)
+    style.save(fig, stem)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dx", type=float, default=0.04)
@@ -85,25 +109,7 @@ def main(argv=None) -> int:
                "window_s": args.window, "end_time_s": args.end_time, "runs": rows}
     (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
 
-    fig, ax = style.figure(1, 1, height=3.8, width=5.6)
-    omega = 2.0 * np.pi / PERIOD
-    for zone, group in table.groupby("zone_wavelengths"):
-        damped = group[group.strength_per_s > 0]
-        ax.plot(damped.strength_per_s / omega, damped.reflection_coefficient, "o-",
-                label=f"zone {zone:g} wavelength{'s' if zone != 1 else ''}")
-        bare = group[group.strength_per_s == 0]
-        if len(bare):
-            ax.axhline(float(bare.reflection_coefficient.iloc[0]), ls="--", lw=0.8,
-                       color=ax.lines[-1].get_color(), label=f"bare end wall ({zone:g} L flume)")
-    ax.set_xscale("log")
-    ax.set_xlabel(r"strength $\beta_{max}/\omega$")
-    ax.set_ylabel(r"reflection coefficient $K_r = H_R/H_I$")
-    ax.set_ylim(bottom=0.0)
-    ax.legend(fontsize=8)
-    ax.set_title(f"Sponge at the end of a flat flume: h = {DEPTH:g} m, H = {args.height:g} m, "
-                 f"T = {PERIOD:g} s, dx = {args.dx * 1e3:g} mm, s^{args.power:g} ramp",
-                 fontsize=9)
-    style.save(fig, args.out / "sponge_reflection")
+    plot_reflection(table, args.out / "sponge_reflection", args.dx, args.height, args.power)
     print(f"wrote {args.out / 'reflection.csv'}, summary.json, sponge_reflection.png")
     return 0
 
