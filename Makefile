@@ -50,7 +50,8 @@ validate: $(STAMP)
 	$(BIN)/python validation/standing_wave.py --run --jobs 2; i=$$?; \
 	$(BIN)/python validation/still_tank_spread.py --run --jobs 2; j=$$?; \
 	$(BIN)/python validation/rearrangement_fronts.py --dx 0.025; k=$$?; \
-	exit $$((a || b || c || d || e || f || g || h || i || j || k))
+	$(BIN)/python validation/sponge_reflection.py --dx 0.04; l=$$?; \
+	exit $$((a || b || c || d || e || f || g || h || i || j || k || l))
 
 clean:
 	rm -rf results/study results/cases results/tables results/figures results/logs .snakemake
