@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import xarray as xr
+from matplotlib.ticker import NullFormatter
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
@@ -50,12 +51,15 @@ def plot_reflection(table: pd.DataFrame, stem, dx: float, height: float, power: 
             ax.axhline(float(bare.reflection_coefficient.iloc[0]), ls="--", lw=0.8,
                        color=ax.lines[-1].get_color(), label=f"bare end wall ({zone:g} L flume)")
     ax.set_xscale("log")
-    ax.set_xlabel(r"strength $\beta_{max}/\omega$")
+    ticks = [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0]
+    ax.set_xticks(ticks, [f"{v:g}" for v in ticks])
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlabel(rf"strength $\beta_{{max}}/\omega$ ($\omega$ = {omega:.2f} rad/s)")
     ax.set_ylabel(r"reflection coefficient $K_r = H_R/H_I$")
     ax.set_ylim(bottom=0.0)
     ax.legend(fontsize=8)
     ax.set_title(f"Sponge at the end of a flat flume: h = {DEPTH:g} m, H = {height:g} m, "
-                 f"T = {PERIOD:g} s, dx = {dx * 1e3:g} mm, s^{power:g} ramp",
+                 f"T = {PERIOD:g} s, dx = {dx * 1e3:g} mm, $s^{{{power:g}}}$ ramp",
                  fontsize=9)
     style.save(fig, stem)
 
