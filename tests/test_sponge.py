@@ -140,3 +140,35 @@ def test_an_end_zone_absorbs_the_wave_a_bare_end_wall_reflects(tmp_path):
     print(f"reflection coefficient: bare end wall {kr[0.0]:.3f}, zone {kr[8.0]:.3f}")
     assert kr[0.0] > 0.4
     assert kr[8.0] < 0.1 and kr[8.0] < 0.2 * kr[0.0]
+
+
+def test_flat_flume_end_sponge_ends_at_the_wall_and_keeps_the_default_gauges_before_it():
+    from sphflume.scene.breakwater import END_SPONGE_STRENGTH_OVER_OMEGA
+    from sphflume.waves.dispersion import wavenumber
+
+    scene = flat_flume(0.326, 0.08, 1.3, 0.04, end_sponge=1.0, warn=False)
+    (zone,) = scene.sponges
+    length = scene.walls[0].vertices[1][0]
+    wave_length = 2 * math.pi / float(wavenumber(1.3, 0.326))
+    assert zone.x_end == pytest.approx(length)
+    assert zone.length == pytest.approx(wave_length, abs=0.02 + 1e-9)
+    assert zone.strength == pytest.approx(END_SPONGE_STRENGTH_OVER_OMEGA * 2 * math.pi / 1.3)
+    assert scene.gauges and all(g.x < zone.x_start for g in scene.gauges)
+    with pytest.raises(ValueError, match=r"end_sponge = 5 wavelengths \(10.1\d m\) is not "
+                                         r"shorter than the flume"):
+        flat_flume(0.326, 0.08, 1.3, 0.04, end_sponge=5.0, warn=False)
+
+
+def test_scene_flat_command_writes_the_sponge(tmp_path, capsys):
+    from sphflume.cli import main
+    from sphflume.scene import load_scene
+
+    out = tmp_path / "flat.yaml"
+    assert main(["scene", "flat", "--depth", "0.326", "--H", "0.08", "--T", "1.3", "--dx",
+                 "0.04", "--sponge", "1", "-o", str(out)]) == 0
+    (zone,) = load_scene(out, warn=False).sponges
+    assert zone.name == "end_sponge" and zone.x_end > zone.x_start
+    assert main(["scene", "flat", "--depth", "0.326", "--H", "0.08", "--T", "1.3", "--dx",
+                 "0.04", "--sponge", "-1", "-o", str(tmp_path / "bad.yaml")]) == 2
+    assert "end_sponge = -1.0 is out of range (allowed: a finite number > 0)" in (
+        capsys.readouterr().err)

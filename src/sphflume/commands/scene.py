@@ -47,6 +47,9 @@ def register(sub) -> None:
     f.add_argument("--length", type=float, default=None, help="flume length, m (default 4 L)")
     f.add_argument("--end-time", type=float, default=20.0, help="simulated time, s")
     f.add_argument("--no-absorption", action="store_true", help="turn active absorption off")
+    f.add_argument("--sponge", type=float, default=None, metavar="WAVELENGTHS",
+                   help="end the flume in a damping zone this many wavelengths long (1 "
+                        "reflects 1-2 %% of the wave; validation/README.md)")
     f.add_argument("-o", "--output", required=True, help="scene YAML to write")
     f.set_defaults(func=_flat)
 
@@ -167,7 +170,7 @@ def _flat(args) -> int:
 
     scene = _build("sphflume scene flat", flat_flume, args.depth, args.H, args.T, args.dx,
                    length=args.length, end_time=args.end_time,
-                   absorption=not args.no_absorption)
+                   absorption=not args.no_absorption, end_sponge=args.sponge)
     return 2 if scene is None else _write(scene, args.output)
 
 

@@ -302,6 +302,12 @@ def breakwater_from_config(config: dict, d: float, H: float, **overrides) -> Sce
     return composite_breakwater(d, H, period, dx, **kwargs)
 
 
+#: flat_flume's end_sponge strength over the wave's angular frequency: the least reflection of a
+#: one-wavelength s^2 zone at h = 0.326 m, T = 1.3 s (Kr 0.013 at dx = 40 mm, 0.021 at 20 mm;
+#: validation/sponge_reflection.py)
+END_SPONGE_STRENGTH_OVER_OMEGA = 1.66
+
+
 def flat_flume(
     depth: float,
     H: float,
@@ -319,6 +325,7 @@ def flat_flume(
     run: dict | None = None,
     wave: dict | None = None,
     sponges: list[dict] | None = None,
+    end_sponge: float | None = None,
     base_dir=None,
     warn: bool = True,
 ) -> Scene:
@@ -333,7 +340,10 @@ def flat_flume(
     and drift times 2 T and DEFAULT_DRIFT_PERIODS T), and
     ``base_dir`` is where a relative series file is read from. ``sponges``: the scene's damping
     zones (``{"x_start": ..., "x_end": ..., "strength": ...}``; docs/scene.md), e.g. one that
-    ramps up over the last wavelength before the end wall.
+    ramps up over the last wavelength before the end wall. ``end_sponge``: a zone that many
+    wavelengths long ending at the end wall, at END_SPONGE_STRENGTH_OVER_OMEGA times the
+    wave's angular frequency (validation/README.md, "What a sponge reflects"); the default
+    gauges then stop before it.
     """
     _require_positive("flat_flume", depth=depth, H=H, T=T, dx=dx,
                       **({} if length is None else {"length": length}))
@@ -342,6 +352,17 @@ def flat_flume(
     wave_length = float(wavelength(T, depth, g))
     if length is None:
         length = math.ceil(4.0 * wave_length / dx) * dx
+    zones = [dict(z) for z in sponges or ()]
+    if end_sponge is not None:
+        _require_positive("flat_flume", end_sponge=end_sponge)
+        zone_length = round(end_sponge * wave_length / num["dx"]) * num["dx"]
+        if not zone_length < length:
+            raise ValueError(f"flat_flume: end_sponge = {end_sponge:g} wavelengths "
+                             f"({zone_length:.4g} m) is not shorter than the flume ({length:.4g} "
+                             f"m) (allowed: < {length / wave_length:.3g} wavelengths)")
+        x_start = round(length - zone_length, 9)
+        zones.append({"name": "end_sponge", "x_start": x_start, "x_end": float(length),
+                      "strength": END_SPONGE_STRENGTH_OVER_OMEGA * 2.0 * math.pi / T})
     x_back = -_behind_paddle(H, T, depth, num["dx"], num["h_factor"], g)
     crest = depth + max(3.0 * H, 0.5 * depth)
     if gauge_x is None:
@@ -350,7 +371,8 @@ def flat_flume(
         while x <= length - 0.5 * wave_length + 1e-9:
             gauge_x.append(x)
             x += 0.5 * wave_length
-        gauge_x = [x for x in gauge_x if x < length]
+        gauge_x = [x for x in gauge_x if x < min([length] + [z["x_start"] for z in zones
+                                                              if z["x_end"] > z["x_start"]])]
     scene = {
         "name": name or f"flat_flume_h{depth:g}_H{H:g}_T{T:g}",
         "description": f"Flat flume, h = {depth:g} m, H = {H:g} m, T = {T:g} s, end wall at "
@@ -369,8 +391,8 @@ def flat_flume(
         "gauges": [{"name": f"g{n}", "x": x} for n, x in enumerate(gauge_x)],
         "run": _merge({"end_time": end_time}, run),
     }
-    if sponges:
-        scene["sponges"] = [dict(z) for z in sponges]
+    if zones:
+        scene["sponges"] = zones
     if wave:
         scene["paddle"]["wave"] = _merge(scene["paddle"]["wave"], wave)
         if wave.get("type") == "series":
