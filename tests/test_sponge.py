@@ -168,6 +168,7 @@ def test_scene_flat_command_writes_the_sponge(tmp_path, capsys):
                  "0.04", "--sponge", "1", "-o", str(out)]) == 0
     (zone,) = load_scene(out, warn=False).sponges
     assert zone.name == "end_sponge" and zone.x_end > zone.x_start
+    assert "sponge 'end_sponge' 6.08-8.12 m at up to 8.02/s" in capsys.readouterr().out
     assert main(["scene", "flat", "--depth", "0.326", "--H", "0.08", "--T", "1.3", "--dx",
                  "0.04", "--sponge", "-1", "-o", str(tmp_path / "bad.yaml")]) == 2
     assert "end_sponge = -1.0 is out of range (allowed: a finite number > 0)" in (

@@ -110,6 +110,8 @@ def _summary(scene, path) -> None:
           f"{len(scene.walls)} wall(s), {len(scene.gauges)} gauge(s), {len(scene.probes)} "
           f"probe(s), {len(scene.force_panels)} force panel(s)"
           + (f", paddle stroke {scene.make_paddle().stroke:.4g} m" if scene.paddle else "")
+          + "".join(f", sponge {z.name!r} {z.x_start:.4g}-{z.x_end:.4g} m at up to "
+                    f"{z.strength:.3g}/s" for z in scene.sponges)
           + (f"; split into {scene.refinement.daughters} at t = {scene.refinement.split_time:g} s"
              f" (dx -> {scene.measurement_dx:.4g} m)" if scene.refinement else ""))
     for w in scene.warnings:
