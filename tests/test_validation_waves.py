@@ -76,6 +76,22 @@ def test_reflection_margin_lengthens_the_flume_by_the_reflected_fronts_lead(tmp_
     assert clean_window([T], D, 2.0, flume.walls[0].vertices[1][0], T)[2] >= 8.0 + 4.55
 
 
+def test_harmonic_flume_with_a_sponge_ends_a_zone_after_the_gauges_whatever_the_run():
+    from sphflume.waves.dispersion import wavenumber
+    wave_length = 2 * np.pi / float(wavenumber(T, D))
+    gauges = np.linspace(0.5, 2.0, 16)
+    short, long_ = (harmonic_flume(0.12, T, D, 0.03, 2, gauges, t_end, ramp_time=T,
+                                   sponge_wavelengths=1.0, warn=False) for t_end in (8.0, 20.0))
+    for flume in (short, long_):
+        (zone,) = flume.sponges
+        length = flume.walls[0].vertices[1][0]
+        assert zone.x_end == pytest.approx(length)
+        assert zone.length == pytest.approx(wave_length, abs=0.015 + 1e-9)
+        assert zone.x_start - gauges.max() == pytest.approx(0.25 * wave_length, abs=0.03)
+    # the end wall's reflection no longer sizes the flume
+    assert short.walls[0].vertices[1][0] == long_.walls[0].vertices[1][0]
+
+
 def test_progressive_amplitude_at_recovers_the_wave_at_the_cluster_centre():
     from sphflume.validation.waves import progressive_amplitude_at
     from sphflume.waves.dispersion import wavenumber

@@ -6,8 +6,10 @@ A first-order piston adds to the Stokes bound second harmonic (wavenumber 2k) a 
 |Z_2(x)| swings with the beat length 2 pi/(k_2 - 2k) (1.87 m at h = 0.326 m, T = 1.3 s).
 Madsen's correction removes the free harmonic. Two runs (order 1, order 2) of the same flume
 (d = 0.326 m, H = 0.12 m, T = 1.3 s); gauges every 0.1 m from 0.5 m to 2.0 m; each record is
-analysed at omega and 2 omega over two periods after the free harmonic (group velocity
-0.52 m/s) has reached the farthest gauge and before the end-wall reflection is back. Reported:
+analysed at omega and 2 omega over two periods (--window-periods) after the free harmonic
+(group velocity 0.52 m/s) has reached the farthest gauge and before the end-wall reflection is
+back (with --sponge the flume ends in a damping zone instead, and the window may be as long as
+wanted). Reported:
 the modulation (max - min)/mean of |Z_2| over the gauges, and the bound and free amplitudes
 fitted to Z_2(x) (least squares, both waves travelling +x), and that fit's modulation over a
 whole beat, 2 |F| / |B| (``beat_modulation``). Acceptance: the modulation with order 2 is at
@@ -21,6 +23,8 @@ reported as the check that it is (0.06-0.07 with the margin, 0.29 without, 2026-
 
 Usage: python validation/second_order_harmonics.py [--dx 0.03] [--threads N]
                                                      [--margin-periods 3]
+                                                     [--sponge WAVELENGTHS]
+                                                     [--window-periods 2]
                                                      [--numerics KEY=VALUE ...]
                                                      [--physics KEY=VALUE ...]
                                                      [--out validation/out/second_order]
@@ -62,10 +66,12 @@ def theory_first_order(x):
     return np.abs(a2 * np.exp(-1j * k_b * x) - free * np.exp(-1j * k_f * x)), a2, free
 
 
-def run_order(order, dx, t_end, threads, out, margin_time=0.0, numerics=None, physics=None):
+def run_order(order, dx, t_end, threads, out, margin_time=0.0, numerics=None, physics=None,
+              sponge=None):
     scene = harmonic_flume(HEIGHT, PERIOD, DEPTH, dx, order, GAUGES.tolist(), t_end,
                            ramp_time=RAMP, margin_time=margin_time, warn=False,
-                           numerics=numerics or None, physics=physics or None)
+                           numerics=numerics or None, physics=physics or None,
+                           sponge_wavelengths=sponge)
     path = write_scene(scene, out / f"scene_order{order}.yaml")
     _, result, wall = run_flume(path, out / f"forces_order{order}.nc", threads,
                                 label=f"order {order}: flume "
@@ -79,28 +85,38 @@ def main(argv=None) -> int:
     ap.add_argument("--threads", type=int, default=None)
     ap.add_argument("--out", type=Path, default=Path("validation/out/second_order"))
     add_margin_argument(ap)
+    ap.add_argument("--sponge", type=float, default=None, metavar="WAVELENGTHS",
+                    help="end the flume in a damping zone this many wavelengths long a quarter "
+                         "wavelength after the last gauge instead of keeping the end wall's "
+                         "reflection out of the window by length (--margin-periods unused)")
+    ap.add_argument("--window-periods", type=float, default=2.0,
+                    help="length of the analysis window in periods (default 2)")
     add_field_argument(ap, "numerics", "a numerics field of the scene (YAML value), e.g. "
                                        "lattice_jitter=0.02; repeatable")
     add_field_argument(ap, "physics", "a physics field of the scene (YAML value); repeatable")
     args = ap.parse_args(argv)
     numerics = key_values(ap, "--numerics", args.numerics)
     physics = key_values(ap, "--physics", args.physics)
-    margin = reflection_margin(RAMP, PERIOD, args.margin_periods)
+    if not (args.sponge is None or args.sponge > 0.0) or not args.window_periods > 0.0:
+        ap.error(f"--sponge {args.sponge} / --window-periods {args.window_periods}: both "
+                 f"must be > 0")
+    margin = 0.0 if args.sponge else reflection_margin(RAMP, PERIOD, args.margin_periods)
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
     slow = float(group_velocity(0.5 * PERIOD, DEPTH))
     t0, t1, _ = clean_window([PERIOD], DEPTH, GAUGES.max(), 1.0, RAMP, slow_speed=slow,
-                             duration=2 * PERIOD)
+                             duration=args.window_periods * PERIOD)
     print(f"window {t0:.3f}-{t1:.3f} s, gauges {GAUGES.min():g}-{GAUGES.max():g} m, "
           f"dx = {args.dx:g} m, numerics {numerics or 'scene defaults'}, physics "
           f"{physics or 'scene defaults'}", flush=True)
     k_b, k_f = second_harmonic_wavenumbers(PERIOD, DEPTH)
     rows, summary = {}, {"dx_m": args.dx, "window_s": [t0, t1], "gauges_m": GAUGES.tolist(),
                          "margin_time_s": margin, "numerics": numerics, "physics": physics,
-                         "runs": {}}
+                         "sponge_wavelengths": args.sponge,
+                         "window_periods": args.window_periods, "runs": {}}
     for order in (1, 2):
         result, wall, scene = run_order(order, args.dx, t1, args.threads, out, margin,
-                                        numerics, physics)
+                                        numerics, physics, args.sponge)
         ds = xr.open_dataset(result.forces_path, decode_timedelta=False)
         t = ds.time.values
         inside = (t >= t0) & (t < t1)

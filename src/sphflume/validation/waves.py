@@ -147,13 +147,22 @@ def coupling_flume(record_file, periods, x_coupling: float, t_end: float, dx: fl
 
 def harmonic_flume(height: float, period: float, depth: float, dx: float, order: int,
                    gauge_x, t_end: float, ramp_time: float | None = None,
-                   margin_time: float = 0.0, **kwargs):
+                   margin_time: float = 0.0, sponge_wavelengths: float | None = None,
+                   **kwargs):
     """Flat flume with a regular wave of ``order`` 1 or 2 and gauges at ``gauge_x``, just
     long enough that the end-wall reflection (the group starting at half the ramp) reaches the
-    farthest gauge after ``t_end`` + ``margin_time`` (s)."""
+    farthest gauge after ``t_end`` + ``margin_time`` (s). With ``sponge_wavelengths`` the
+    flume ends instead in a damping zone that many wavelengths long, a quarter wavelength after
+    the farthest gauge (flat_flume's end_sponge; it reflects 1-2 % of the wave at one
+    wavelength, validation/README.md), whatever ``t_end``."""
     ramp = 2.0 * period if ramp_time is None else float(ramp_time)
-    cg = float(group_velocity(period, depth))
-    length = _length_for(t_end + margin_time, max(gauge_x), cg, ramp, dx)
+    if sponge_wavelengths is None:
+        cg = float(group_velocity(period, depth))
+        length = _length_for(t_end + margin_time, max(gauge_x), cg, ramp, dx)
+    else:
+        wave_length = 2.0 * math.pi / float(wavenumber(period, depth))
+        length = math.ceil((max(gauge_x) + (0.25 + sponge_wavelengths) * wave_length) / dx) * dx
+        kwargs["end_sponge"] = sponge_wavelengths
     return flat_flume(depth, height, period, dx, length=length, end_time=t_end,
                       gauge_x=list(gauge_x), wave={"order": int(order), "ramp_time": ramp},
                       **kwargs)
