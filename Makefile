@@ -40,7 +40,7 @@ benchmark: $(STAMP)
 # gauges to 2 wavelengths took 52 min on one thread; numbers in validation/README.md)
 validate: $(STAMP)
 	$(BIN)/python validation/coupling_bichromatic.py --dx 0.025 --calibrate; a=$$?; \
-	$(BIN)/python validation/second_order_harmonics.py --dx 0.025; b=$$?; \
+	$(BIN)/python validation/second_order_harmonics.py --dx 0.02 --sponge 1 --window-periods 6 --threads 2; b=$$?; \
 	$(BIN)/python validation/regular_wave.py --dx 0.012 --gauges-to 4.1 --threads 2; c=$$?; \
 	$(BIN)/python validation/absorption.py --dx 0.03; d=$$?; \
 	$(BIN)/python validation/level_drift.py --dx 0.04; e=$$?; \
