@@ -51,6 +51,14 @@ def test_projection_hours_are_particle_steps_times_the_measured_cost():
         table.hours_16_cores_amdahl.max())
     text = cost_markdown(table, totals, timing, [16])
     assert "| a | 0.3 | 0.1 | 75,000 |" in text and "serial fraction" in text
+    assert "upper bound" not in text
+    # a thread count timed by its longer runs' whole cost (timing.measure's whole_run): said so
+    timing.update(whole_run={"2": True},
+                  runs=[{"threads": 2, "length": "T", "n_fluid": 9000, "steps": 40},
+                        {"threads": 2, "length": "2T", "n_fluid": 9000, "steps": 80}])
+    text = cost_markdown(table, totals, timing, [16])
+    assert ("2 threads: 500 ns per particle-step (9,000 fluid particles; **an upper bound**: no "
+            "difference of the runs of 40 and 80 steps was > 0") in text
     with pytest.raises(ValueError, match="one-thread"):
         projection_table(_runs(), {"ns_per_particle_step": {"2": 500.0}}, 0.004, 40.0, [16])
 
@@ -123,11 +131,18 @@ def test_timing_takes_the_difference_of_two_run_lengths_and_the_median_of_passes
     assert ns["2"] == pytest.approx(475.0)  # the non-positive pass dropped: 500, 450
     assert result["ns_per_particle_step_range"]["1"] == pytest.approx([800.0, 1000.0])
     assert any("dropped" in line for line in lines)
+    assert result["whole_run"] == {}
+    # every pass of a count not > 0 (a loaded machine): the 2T runs' whole cost instead, an
+    # upper bound (start and end included: (2 s - 0.1 s) over 1000 particles x 100 steps)
     marginal[2] = [-1.0, -1.0, -1.0]
     calls.clear()
-    with pytest.raises(ValueError, match="no positive cost"):
-        timing_module.measure(scene(0.04, 0.005), scene(0.05, 0.001), [1, 2], repeats=3,
-                              log=lines.append)
+    lines.clear()
+    result = timing_module.measure(scene(0.04, 0.005), scene(0.05, 0.001), [1, 2], repeats=3,
+                                   log=lines.append)
+    assert result["ns_per_particle_step"]["2"] == pytest.approx(1e9 * 1.9 / (1000 * 100))
+    assert result["ns_per_particle_step"]["1"] == pytest.approx(900.0)
+    assert result["whole_run"] == {"2": True}
+    assert any("upper bound" in line for line in lines)
     with pytest.raises(ValueError, match="repeats"):
         timing_module.measure(scene(0.04, 0.005), scene(0.05, 0.001), [1], repeats=0)
 

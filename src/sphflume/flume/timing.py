@@ -63,7 +63,9 @@ def measure(scene: Scene, coarse: Scene, threads: list[int], repeats: int = 1,
     Returns {"runs": [per run: time_run's fields, "pass": repeat index, "length": "T" or
     "2T"], "marginal": [per (repeat, thread count): threads, ns_per_particle_step],
     "ns_per_particle_step": {threads (str): the median marginal cost},
-    "ns_per_particle_step_range": {threads (str): [smallest, largest]}}.
+    "ns_per_particle_step_range": {threads (str): [smallest, largest]},
+    "whole_run": {threads (str): True where no difference was > 0 (a loaded machine) and the
+    figures are the 2T runs' whole cost per particle-step instead: an upper bound}}.
     """
     if not threads or min(threads) < 1:
         raise ValueError(f"threads must be a non-empty list of counts >= 1, got {threads!r}")
@@ -102,14 +104,22 @@ def measure(scene: Scene, coarse: Scene, threads: list[int], repeats: int = 1,
                     + ("" if ns > 0 else " (not > 0: the machine's noise, dropped)"))
                 if ns > 0:
                     marginal.append({"threads": k, "ns_per_particle_step": ns})
-    missing = sorted(set(threads) - {m["threads"] for m in marginal})
-    if missing:
-        raise ValueError(f"no positive cost per particle-step for {missing} thread(s): the "
-                         f"runs to {end:g} and {2 * end:g} s are too short for this machine's "
-                         "noise (a longer timing_time)")
     by_threads = {}
     for m in marginal:
         by_threads.setdefault(str(m["threads"]), []).append(m["ns_per_particle_step"])
+    whole_run = {}
+    for k in sorted(set(threads) - {m["threads"] for m in marginal}):
+        # every difference was <= 0 (a loaded machine): the longer runs' whole cost per
+        # particle-step instead, start and end included, so an upper bound, and said so
+        whole = [r["ns_per_particle_step"] for r in runs
+                 if r["threads"] == k and r["length"] == "2T"]
+        by_threads[str(k)] = whole
+        whole_run[str(k)] = True
+        log(f"{k} thread(s): no positive difference of the runs to {end:g} and {2 * end:g} s "
+            f"(the machine's noise; a longer timing_time helps): the runs to {2 * end:g} s' "
+            f"whole cost instead, {statistics.median(whole):.0f} ns per particle-step (an "
+            f"upper bound: start and end included)")
     return {"runs": runs, "marginal": marginal,
             "ns_per_particle_step": {k: statistics.median(v) for k, v in by_threads.items()},
-            "ns_per_particle_step_range": {k: [min(v), max(v)] for k, v in by_threads.items()}}
+            "ns_per_particle_step_range": {k: [min(v), max(v)] for k, v in by_threads.items()},
+            "whole_run": whole_run}
