@@ -12,7 +12,6 @@ from sphflume.flume.build import solver_params
 from sphflume.scene import SceneError, scene_from_dict, scene_to_dict
 from sphflume.scene.breakwater import flat_flume
 from sphflume.sph.integrator import sponge_damping
-from sphflume.validation.waves import run_flume
 
 ZONE = {"name": "beach", "x_start": 3.0, "x_end": 5.0, "strength": 8.0}
 
@@ -118,25 +117,12 @@ def test_an_end_zone_absorbs_the_wave_a_bare_end_wall_reflects(tmp_path):
     # (8/s) takes most of it. Measured here (2026-12-25): Kr 0.549 with the bare wall (not 1:
     # the coarse flume's propagation loss over about 7 m there and back, and what the paddle's
     # absorption takes of the re-reflection), 0.022 with the zone; the script's 24 s run
-    # (window 14-24 s) 0.548 / 0.013 (docs/validation/sponge_reflection.md)
-    from sphflume.scene import write_scene
-    from sphflume.validation.sponge import layout, reflection_metrics
-    import xarray as xr
+    # (window 14-24 s) 0.548 / 0.013 (validation/README.md, "What a sponge reflects")
+    from sphflume.validation.sponge import reflection_run
 
-    gauges, x_start, length = layout(0.04, 1.0)
-    kr = {}
-    for strength in (0.0, 8.0):
-        zones = ([{"x_start": x_start, "x_end": length, "strength": strength}]
-                 if strength else None)
-        scene = flat_flume(0.326, 0.08, 1.3, 0.04, length=length, end_time=16.0,
-                           gauge_x=gauges.tolist(), sponges=zones, warn=False)
-        path = write_scene(scene, tmp_path / f"s{strength:g}" / "scene.yaml")
-        _, result, _ = run_flume(path, tmp_path / f"s{strength:g}" / "forces.nc")
-        with xr.open_dataset(result.forces_path, decode_timedelta=False) as ds:
-            metrics = reflection_metrics(ds.time.values, ds.gauge_x.values,
-                                         ds.gauge_elevation.values.astype(float), (10.0, 16.0),
-                                         0.08)
-        kr[strength] = metrics["reflection_coefficient"]
+    kr = {strength: reflection_run(tmp_path / f"s{strength:g}", 0.04, 0.08, 1.0, strength,
+                                   end_time=16.0, window=(10.0, 16.0))["reflection_coefficient"]
+          for strength in (0.0, 8.0)}
     print(f"reflection coefficient: bare end wall {kr[0.0]:.3f}, zone {kr[8.0]:.3f}")
     assert kr[0.0] > 0.4
     assert kr[8.0] < 0.1 and kr[8.0] < 0.2 * kr[0.0]

@@ -36,9 +36,9 @@ import xarray as xr
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import (add_field_argument, add_margin_argument, clean_window, harmonic_amplitudes,
-                                       harmonic_flume, key_values, reflection_margin,
-                                       run_flume, wavelength_band)
+from sphflume.validation.waves import (add_field_argument, add_margin_argument, clean_window,
+                                       harmonic_amplitudes, harmonic_flume, key_values,
+                                       reflection_margin, run_flume, wavelength_band)
 from sphflume.waves.dispersion import wavenumber
 
 DEPTH, HEIGHT, PERIOD = 0.326, 0.06, 1.3

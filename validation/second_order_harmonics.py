@@ -43,9 +43,10 @@ import xarray as xr
 
 from sphflume.plots import style
 from sphflume.scene import write_scene
-from sphflume.validation.waves import (add_field_argument, add_margin_argument, beat_modulation, bound_and_free,
-                                       clean_window, harmonic_amplitudes, harmonic_flume,
-                                       key_values, modulation, reflection_margin, run_flume,
+from sphflume.validation.waves import (add_field_argument, add_margin_argument,
+                                       beat_modulation, bound_and_free, clean_window,
+                                       harmonic_amplitudes, harmonic_flume, key_values,
+                                       modulation, reflection_margin, run_flume,
                                        second_harmonic_wavenumbers)
 from sphflume.waves.linear import group_velocity, piston_transfer_kh
 from sphflume.waves.second_order import (madsen_second_order_amplitude,

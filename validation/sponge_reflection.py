@@ -27,14 +27,10 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import xarray as xr
 from matplotlib.ticker import NullFormatter
 
 from sphflume.plots import style
-from sphflume.scene import write_scene
-from sphflume.scene.breakwater import flat_flume
-from sphflume.validation.sponge import DEPTH, PERIOD, layout, reflection_metrics
-from sphflume.validation.waves import run_flume
+from sphflume.validation.sponge import DEPTH, PERIOD, reflection_run
 
 
 def plot_reflection(table: pd.DataFrame, stem, dx: float, height: float, power: float):
@@ -87,24 +83,10 @@ def main(argv=None) -> int:
     warnings.filterwarnings("ignore", message=r".*H/dx = .* the wave is resolved by too few")
     rows = []
     for zone in args.zone_lengths:
-        gauges, x_start, length = layout(args.dx, zone)
         for strength in args.strengths:
-            run_dir = args.out / f"L{zone:g}_s{strength:g}"
-            sponges = ([{"name": "sponge", "x_start": x_start, "x_end": length,
-                         "strength": strength, "power": args.power}] if strength > 0 else None)
-            scene = flat_flume(DEPTH, args.height, PERIOD, args.dx, length=length,
-                               end_time=args.end_time, gauge_x=gauges.tolist(),
-                               sponges=sponges, warn=False)
-            path = write_scene(scene, run_dir / "scene.yaml")
-            job, result, wall = run_flume(path, run_dir / "forces.nc", args.threads,
-                                          label=f"zone {zone:g} L, strength {strength:g}/s: ")
-            with xr.open_dataset(result.forces_path, decode_timedelta=False) as ds:
-                t, x = ds.time.values, ds.gauge_x.values
-                eta = ds.gauge_elevation.values.astype(float)
-            row = {"zone_wavelengths": zone, "zone_start_m": x_start, "flume_length_m": length,
-                   "strength_per_s": strength, "power": args.power,
-                   **reflection_metrics(t, x, eta, args.window, args.height),
-                   "particles": job.solver.n, "steps": result.steps, "wall_s": wall}
+            row = reflection_run(args.out / f"L{zone:g}_s{strength:g}", args.dx, args.height,
+                                 zone, strength, args.power, args.end_time, args.window,
+                                 args.threads)
             rows.append(row)
             print(", ".join(f"{k} {v:.4g}" for k, v in row.items()), flush=True)
     table = pd.DataFrame(rows)

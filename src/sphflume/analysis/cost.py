@@ -179,9 +179,9 @@ def cost_markdown(table: pd.DataFrame, totals: dict, timing: dict, cores: list[i
 
     def detail(k):
         short, long_ = steps.get((k, "T")), steps.get((k, "2T"))
-        if str(k) in whole_run and long_:
+        if str(k) in whole_run and short and long_:
             return (f" ({long_['n_fluid']:,} fluid particles; **an upper bound**: no difference "
-                    f"of the runs of {short['steps'] if short else '?'} and {long_['steps']} "
+                    f"of the runs of {short['steps']} and {long_['steps']} "
                     f"steps was > 0 on this loaded machine, so the longer runs' whole cost, "
                     f"start and end included)")
         if not (short and long_ and k in count):

@@ -945,8 +945,7 @@ def _resolve_sponges(raw_sponges, domain, paddle, measurements, errors, notes):
     sponges = []
     for n, (raw, name) in enumerate(zip(raw_sponges, _names(raw_sponges, "sponge"))):
         where = f"sponges[{n}] ({name})"
-        sponge = Sponge(name=name, x_start=float(raw["x_start"]), x_end=float(raw["x_end"]),
-                        strength=float(raw["strength"]), power=float(raw.get("power", 2.0)))
+        sponge = _build(Sponge, raw, name=name)
         bad = [f for f in ("x_start", "x_end", "strength", "power")
                if not math.isfinite(getattr(sponge, f))]
         if bad:

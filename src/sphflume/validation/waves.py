@@ -36,9 +36,9 @@ from sphflume.waves.linear import group_velocity
 from sphflume.waves.paddle import DEFAULT_DRIFT_PERIODS
 
 __all__ = ["run_flume", "add_field_argument", "key_values", "harmonic_amplitudes",
-           "bound_and_free", "beat_modulation", "modulation", "clean_window", "wavelength_band", "coupling_flume", "harmonic_flume",
-           "second_harmonic_wavenumbers", "reflection_margin", "progressive_amplitude_at",
-           "add_margin_argument"]
+           "bound_and_free", "beat_modulation", "modulation", "clean_window", "wavelength_band",
+           "coupling_flume", "harmonic_flume", "second_harmonic_wavenumbers",
+           "reflection_margin", "progressive_amplitude_at", "add_margin_argument"]
 
 
 def bound_and_free(x, z2, k_bound: float, k_free: float) -> tuple[complex, complex]:
